@@ -1,0 +1,158 @@
+"""Speed of the magnetostatic FEM and of the default `mrcal calibrate` (run by hand).
+
+    /work/venv/bin/python benchmarks/bench_fem.py            # all figures (about 3 minutes)
+    /work/venv/bin/python benchmarks/bench_fem.py --max-unknowns 3e5   # shorter scaling run
+
+Prints, each with its baseline measured in the same run:
+  1. one solve at the default mesh: meshing, assembly, solve, post-processing; the solve against
+     scipy's default spsolve and against SuperLU's minimum-degree ordering without our
+     nested dissection;
+  2. the whole default `mrcal calibrate` (target < 15 s), and its FEM sweep with spsolve;
+  3. solve time against the number of unknowns, 1e4 .. 1e6, with the fitted exponent
+     (target <= 1.2), and spsolve's up to --max-baseline unknowns.
+"""
+
+import argparse
+import pathlib
+import sys
+import tempfile
+import time
+
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
+
+from skfem import condense  # noqa: E402
+
+from fem import Materials, current_density, film_means, reluctivity  # noqa: E402
+from fem.linear_solver import default_spsolve, factorized_solve  # noqa: E402
+from fem.magnetostatic import assemble, p2_basis  # noqa: E402
+from fem.ordering import nested_dissection  # noqa: E402
+from geometry import MeshSpacing, mesh_section, section_example  # noqa: E402
+
+EXTREME = 2.25e-3  # m: the (0.25-4.75) mm position
+
+
+def best_of(repeat, function):
+    """Smallest wall time of ``repeat`` calls (s) and the last result."""
+    times, result = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return min(times), result
+
+
+def system(resolution):
+    """Mesh, basis, condensed system and interior dofs of the extreme position."""
+    section = section_example(EXTREME)
+    mesh = mesh_section(section, MeshSpacing(resolution=resolution))
+    basis = p2_basis(mesh)
+    K, f = assemble(basis, reluctivity(mesh.tags, Materials()),
+                    current_density(mesh.tags, section.current_density_per_ampere))
+    K_ii, f_i, _, interior = condense(K, f, D=basis.get_dofs())
+    return mesh, basis, K_ii, f_i, interior
+
+
+def resolution_for(unknowns):
+    """Mesh resolution whose P2 system has about ``unknowns`` unknowns (meshing is cheap)."""
+    resolution, section = 1.0, section_example(EXTREME)
+    for _ in range(4):
+        mesh = mesh_section(section, MeshSpacing(resolution=resolution))
+        n = mesh.n_nodes + mesh.n_elements * 3 // 2  # P2 dofs ~ vertices + edges
+        resolution *= np.sqrt(unknowns / n)
+    return resolution
+
+
+def ours(basis, K_ii, f_i, interior):
+    return factorized_solve(K_ii, nested_dissection(basis.doflocs, interior))(f_i)
+
+
+def one_solve(repeat):
+    section = section_example(EXTREME)
+    materials = Materials()
+    t_mesh, mesh = best_of(repeat, lambda: mesh_section(section))
+    t_basis, basis = best_of(repeat, lambda: p2_basis(mesh))
+    nu, j = reluctivity(mesh.tags, materials), current_density(mesh.tags, 1.76e6)
+    t_asm, (K, f) = best_of(repeat, lambda: assemble(basis, nu, j))
+    K_ii, f_i, a, interior = condense(K, f, D=basis.get_dofs())
+    t_ours, x = best_of(repeat, lambda: ours(basis, K_ii, f_i, interior))
+    t_mmd, _ = best_of(repeat, lambda: factorized_solve(K_ii)(f_i))
+    t_base, x_base = best_of(repeat, lambda: default_spsolve(K_ii)(f_i))
+    a = a.copy()
+    a[interior] = x
+    t_post, _ = best_of(repeat, lambda: film_means(basis, a, mesh.tags))
+    print(f"1. one solve, default mesh: {mesh.n_elements} P2 triangles, {basis.N} dofs "
+          f"({K_ii.shape[0]} unknowns), best of {repeat}")
+    print(f"   mesh {t_mesh * 1e3:.1f} ms | P2 basis {t_basis * 1e3:.1f} ms | assembly "
+          f"{t_asm * 1e3:.1f} ms | solve {t_ours * 1e3:.1f} ms | post-processing (B, film means) "
+          f"{t_post * 1e3:.1f} ms")
+    print(f"   solve: nested dissection + SuperLU {t_ours * 1e3:.1f} ms; baseline scipy spsolve "
+          f"{t_base * 1e3:.1f} ms (ratio {t_base / t_ours:.1f}x); SuperLU MMD(A^T+A) alone "
+          f"{t_mmd * 1e3:.1f} ms ({t_mmd / t_ours:.1f}x); max relative difference "
+          f"{np.max(np.abs(x - x_base)) / np.max(np.abs(x_base)):.1e}")
+
+
+def whole_calibrate():
+    from mrcal import calibrate
+    from mrcal.config import Study
+    from mrcal.schema import magnetics, outputs
+    from mrcal.schema.magnetics import materials_of, section_of, spacing_of, sweep_of
+    from mrcal.sweep import run_sweep
+
+    study = Study.defaults({**magnetics.SECTIONS, **outputs.SECTIONS})
+    magnetics.validate(study)
+    with tempfile.TemporaryDirectory() as folder:
+        t_cal, result = best_of(1, lambda: calibrate.execute(study, pathlib.Path(folder),
+                                                             argparse.Namespace(quick=False)))
+    args = (section_of(study), materials_of(study), spacing_of(study), sweep_of(study))
+    t_ours, _ = best_of(1, lambda: run_sweep(*args))
+    t_base, _ = best_of(1, lambda: run_sweep(*args, solver=default_spsolve))
+    print(f"2. whole default `mrcal calibrate` (10 positions, 19 films x 4 currents, figures and "
+          f"VTU): {t_cal:.2f} s (target < 15 s); X1 = {result['X1_A_per_T']:.4f} A/T, "
+          f"X2 = {result['X2_A_per_T_mm']:.4f} A/(T mm)")
+    print(f"   its FEM sweep alone: {t_ours:.2f} s; with scipy spsolve as the solver "
+          f"{t_base:.2f} s (ratio {t_base / t_ours:.1f}x)")
+
+
+def scaling(max_unknowns, max_baseline):
+    targets = np.geomspace(1e4, max_unknowns, 9)
+    rows = []
+    for target in targets:
+        mesh, basis, K_ii, f_i, interior = system(resolution_for(target))
+        t_ours, _ = best_of(2 if target < 2e5 else 1, lambda: ours(basis, K_ii, f_i, interior))
+        t_base = None
+        if K_ii.shape[0] <= max_baseline:
+            t_base, _ = best_of(1, lambda: default_spsolve(K_ii)(f_i))
+        rows.append((K_ii.shape[0], t_ours, t_base))
+        base = f"{t_base:8.3f} s ({t_base / t_ours:5.1f}x)" if t_base else "       (skipped)"
+        print(f"   {K_ii.shape[0]:>9d} unknowns: nested dissection {t_ours:8.3f} s | spsolve {base}",
+              flush=True)
+    n, t = np.array([r[0] for r in rows], float), np.array([r[1] for r in rows])
+    slope = np.polyfit(np.log(n), np.log(t), 1)[0]
+    upper = np.polyfit(np.log(n[n >= 1e5]), np.log(t[n >= 1e5]), 1)[0] if np.sum(n >= 1e5) > 1 \
+        else float("nan")
+    based = [(r[0], r[2]) for r in rows if r[2]]
+    base_slope = np.polyfit(*np.log(np.array(based)).T, 1)[0] if len(based) > 1 else float("nan")
+    print(f"   fitted exponent t ~ n^p: ours p = {slope:.2f} over {n.min():.0f}..{n.max():.0f} "
+          f"(p = {upper:.2f} above 1e5; target <= 1.2); spsolve p = {base_slope:.2f} over "
+          f"{based[0][0]}..{based[-1][0]}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--max-unknowns", type=float, default=1e6)
+    parser.add_argument("--max-baseline", type=float, default=3e5,
+                        help="largest system solved with spsolve too (it grows about as n^2)")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    one_solve(args.repeat)
+    whole_calibrate()
+    print("3. solve time against unknowns (extreme position, factorisation + solve):")
+    scaling(args.max_unknowns, args.max_baseline)
+
+
+if __name__ == "__main__":
+    main()

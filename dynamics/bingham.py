@@ -1,0 +1,214 @@
+"""Axial flow of a Bingham (or bilinear) fluid in a short squeeze film, integrated in closed form.
+
+One circumferential position of a short damper: film thickness h, squeeze velocity hdot, yield
+stress tau_y. The axial flow rate is q(Z) = -hdot Z (Z from the middle plane, p = p_A at Z = +-L/2),
+and for Z > 0 the gradient p' has the sign of hdot. Its magnitude G solves the Bingham slit law
+
+    h^3 G^3 - 3 (h^2 tau_y + 4 eta |hdot| Z) G^2 + 4 tau_y^3 = 0,   G >= a = 2 tau_y / h.
+
+With k = 12 eta |hdot| / h^3 this reads  k Z = G - 1.5 a + a^3 / (2 G^2) : Z is explicit in G, so
+every axial integral has a closed form in the plug ratio rho = a / G (0: Newtonian, 1: plug).
+
+The bilinear (regularised) fluid flows below the yield stress as a Newtonian fluid of viscosity
+kappa * eta. With nu = 1 / kappa and lam = 1 - nu: the whole film is unyielded (G = kappa k Z)
+while k Z <= nu a, and beyond  k Z = G - 1.5 lam a + lam a^3 / (2 G^2). nu = 0 is the Bingham fluid.
+
+Quantities per node (arrays of one shape): a (Pa/m), k (Pa/m^2), Z (m).
+- ``centre_drop``: int_0^Z G dZ = G Z (3 - 2 sigma) / (3 - sigma) (Bingham, sigma = 1 - rho), Pa.
+- First moment I(Z) = int_0^Z Z G dZ = G Z^2 Psi(rho), Pa m; Psi has a log term, 1/3 ... 1/2.
+- With cavitation (suction, hdot > 0, centre drop above p_A - p_cav) the zone |Z| < Z_c sits at
+  p_cav; its edge has centre drop  drop(L/2) - (p_A - p_cav): another cubic in G_c
+  (``cavitation_gradient``), and Z_c = drop / (G_c ratio) needs no division by k.
+- ``film_load``: int (p_d - p_A) dZ over the length = 2 (I(Z_c) - sgn(hdot) I(L/2)), Pa m.
+Every formula is written so that a = 0 (Newtonian, exact reduction) and k = 0 (rigid plug) are
+regular: no 0/0, no cancellation (the plug end of Psi is a series, see ``_plug_series``).
+"""
+
+from fractions import Fraction
+from math import comb
+
+import numpy as np
+
+TINY = 1e-300          # keeps 0/0 away where a term vanishes identically (a = 0 or k = 0)
+SERIES_SIGMA = 0.05    # below this plug distance sigma = 1 - rho, Psi is summed as a series:
+SERIES_TERMS = 8       # remainder ~1e-13 there; the direct form loses ~5 eps / sigma^4 ~ 2e-10 above
+
+
+def _plug_series(terms):
+    """Taylor coefficients, in sigma = 1 - rho, of Psi_B = 4 Phi_0 / (sigma^4 (3 - sigma)^2).
+
+    Phi_0(rho) = (2 rho^6 - 18 rho^4 + 21 rho^3 - 9 rho + 4) / 12 + rho^3 ln(rho) / 2 vanishes like
+    sigma^4 at the plug, so the direct form cancels catastrophically there; the coefficients are
+    computed exactly in rational arithmetic.
+    """
+    order = terms + 4
+    c = [Fraction(0)] * (order + 1)
+    for power, coef in {6: 2, 4: -18, 3: 21, 1: -9, 0: 4}.items():
+        for j in range(power + 1):
+            c[j] += Fraction(coef * comb(power, j) * (-1) ** j, 12)
+    for i, cube in enumerate((1, -3, 3, -1)):           # rho^3 ln rho / 2, ln rho = -sum sigma^n/n
+        for n in range(1, order + 1 - i):
+            c[i + n] -= Fraction(cube, 2 * n)
+    assert not any(c[:4]), "Phi_0 must vanish to fourth order at the plug"
+    phi4 = c[4:]
+    psi = [sum(phi4[j] * Fraction(4 * (m - j + 1), 9 * 3 ** (m - j)) for j in range(m + 1))
+           for m in range(terms)]
+    return np.array([float(x) for x in psi[::-1]])
+
+
+PLUG_SERIES = _plug_series(SERIES_TERMS)
+
+
+def _psi_bingham(rho, sigma):
+    """Psi_B(rho) = I / (G Z^2) of the Bingham film; 1/3 (Newtonian) ... 1/2 (plug)."""
+    near = np.minimum(sigma, SERIES_SIGMA)
+    series = PLUG_SERIES[0]
+    for coefficient in PLUG_SERIES[1:]:
+        series = series * near + coefficient
+    s = np.maximum(sigma, SERIES_SIGMA)
+    r = 1.0 - s
+    r2 = r * r
+    # 12 Phi_0 = r (r^2 (2 r^3 - 18 r + 21) - 9) + 4 + 6 r^3 ln r ; r >= 0 (r = 0: r^3 ln r -> 0)
+    phi12 = r * (r2 * (r * (2 * r2 - 18) + 21 + 6 * np.log(np.maximum(r, TINY))) - 9) + 4
+    plug = s * s * (3 - s)
+    return np.where(sigma < SERIES_SIGMA, series, phi12 / (3 * plug * plug))
+
+
+def _psi(rho, sigma, nu):
+    """Psi(rho) = I / (G Z^2) on the yielded branch; nu = 1/kappa (0: Bingham)."""
+    psi_b = _psi_bingham(rho, sigma)
+    if nu == 0:
+        return psi_b
+    f_b = sigma * sigma * (3 - sigma) / 2
+    r_log = np.maximum(rho, TINY)
+    phi1 = -rho * ((4 * rho ** 3 - 36 * rho) * rho * rho + 6 * rho * rho * np.log(r_log)
+                   + 41 * rho * rho - 9) / 12
+    phi2 = rho ** 3 * (rho - 2) * (rho * rho + 2 * rho - 5) / 6
+    f = f_b + nu * rho * (3 - rho * rho) / 2
+    return (psi_b * f_b * f_b + nu * phi1 + nu * nu * phi2) / (f * f)
+
+
+def _drop_ratio(rho, sigma, nu):
+    """centre_drop / (G Z) on the yielded branch: 1/2 (Newtonian) ... 1 (Bingham plug)."""
+    if nu == 0:
+        return (3 - 2 * sigma) / (3 - sigma)
+    s2 = sigma * sigma
+    return ((s2 * (3 - 2 * sigma) + nu * rho * rho * (3 - 2 * rho))
+            / (s2 * (3 - sigma) + nu * rho * (3 - rho * rho)))
+
+
+def _trig_angle(w, root_w, v, shift):
+    """arcsin(w^1.5 / sqrt(1 - shift)) as atan2, with 1 - w = v exact and 1 - w^3 = v (1 + w + w^2)."""
+    cosine2 = v * (1 + w * (1 + w))
+    if shift:
+        cosine2 = np.maximum(cosine2 - shift, 0.0)
+    return np.arctan2(w * root_w, np.sqrt(cosine2))
+
+
+def yielded_gradient(a, kz, nu):
+    """Largest root G of k Z = G - 1.5 lam a + lam a^3 / (2 G^2), and rho = a / G.
+
+    Trigonometric solution of lam rho^3 - (3 lam + 2 k Z / a) rho + 2 = 0 (the root in (0, 1]),
+    written with atan2 of quantities that are exact in both limits (a -> 0 Newtonian, k Z -> 0
+    plug), so rho is accurate to rounding in absolute terms everywhere; G is recovered without
+    dividing by rho, and every later formula needs rho only in absolute terms.
+
+    Parameters
+    ----------
+    a : ndarray
+        Plug gradient 2 tau_y / h, Pa/m (>= 0).
+    kz : ndarray
+        Newtonian gradient k Z = 12 eta |hdot| Z / h^3, Pa/m (>= 0).
+    nu : float
+        1 / kappa (0 for the Bingham fluid).
+
+    Returns
+    -------
+    G : ndarray
+        |p'|, Pa/m.
+    rho : ndarray
+        a / G in [0, 1].
+    """
+    lam = 1.0 - nu
+    den = 3 * lam * a + 2 * kz + TINY
+    w = 3 * lam * a / den
+    root_w = np.sqrt(np.maximum(w, TINY))
+    mu = _trig_angle(w, root_w, 2 * kz / den, nu * (2 - nu))
+    rho = np.minimum(2 * np.sin(mu / 3) / root_w, 1.0)
+    return kz + lam * a * (1.5 - 0.5 * rho * rho), rho
+
+
+def gradient(a, kz, nu):
+    """|p'| (Pa/m), rho and the yielded mask (True for Bingham) at k Z = kz; see
+    ``yielded_gradient``."""
+    g, rho = yielded_gradient(a, kz, nu)
+    if nu == 0:
+        return g, rho, True
+    yielded = kz > nu * a
+    return np.where(yielded, g, kz / nu), rho, yielded
+
+
+def centre_drop(a, k, z, nu):
+    """Pressure drop int_0^Z G dZ (Pa) from the middle plane to Z, with G, rho, yielded mask."""
+    g, rho, yielded = gradient(a, k * z, nu)
+    ratio = _drop_ratio(rho, 1.0 - rho, nu)
+    if nu > 0:
+        ratio = np.where(yielded, ratio, 0.5)
+    return g * z * ratio, g, rho, yielded
+
+
+def cavitation_gradient(a, k, drop, nu):
+    """Gradient G_c (Pa/m) at the edge of the cavitated zone whose centre drop is ``drop`` (Pa).
+
+    With x = G_c / a the drop condition is the cubic x^3 - (3 lam + 2 k drop / a^2) x + 2 lam = 0;
+    its largest root, in the same trigonometric form as ``yielded_gradient``.
+    """
+    lam = 1.0 - nu
+    den = 3 * lam * a * a + 2 * k * drop + TINY
+    w = 3 * lam * a * a / den
+    mu = _trig_angle(w, np.sqrt(w), 2 * k * drop / den, nu)
+    return 2 * np.sqrt(den / 3) * np.cos(np.pi / 6 + mu / 3)
+
+
+def film_load(a, k, sign, half_length, drop_to_cavitation, nu):
+    """int_{-L/2}^{L/2} (p_d - p_A) dZ per unit circumferential length, Pa m.
+
+    The first moment I(Z) = int_0^Z Z G dZ = G Z^2 Psi(rho) gives the load
+    2 (I(Z_c) - sgn(hdot) I(L/2)), with Z_c = 0 without cavitation. Z_c follows from the drop
+    condition without dividing by k, so it stays exact as hdot -> 0.
+
+    Parameters
+    ----------
+    a, k : ndarray
+        Plug gradient 2 tau_y / h (Pa/m) and 12 eta |hdot| / h^3 (Pa/m^2).
+    sign : ndarray
+        sign(hdot): the film opens (+1, suction) or closes (-1); 0 gives no load.
+    half_length : float
+        L / 2, m.
+    drop_to_cavitation : float
+        p_A - p_cav, Pa (>= 0).
+    nu : float
+        1 / kappa (0: Bingham).
+
+    Returns
+    -------
+    ndarray
+        Pa m.
+    """
+    drop, g, rho, yielded = centre_drop(a, k, half_length, nu)
+    cavitated = (sign > 0) & (drop > drop_to_cavitation)
+    excess = np.where(cavitated, drop - drop_to_cavitation, 0.5 * drop + TINY)
+    g_c = cavitation_gradient(a, k, excess, nu)
+    rho_c = np.minimum(a / (g_c + TINY), 1.0)
+    ratio_c = _drop_ratio(rho_c, 1.0 - rho_c, nu)
+    both = np.concatenate([rho, rho_c], axis=-1)
+    psi_both = _psi(both, 1.0 - both, nu)
+    psi, psi_c = psi_both[..., :rho.shape[-1]], psi_both[..., rho.shape[-1]:]
+    moment = g * half_length ** 2 * psi
+    moment_c = excess * excess * psi_c / (g_c * ratio_c * ratio_c + TINY)   # G_c Z_c^2 Psi
+    if nu > 0:
+        moment = np.where(yielded, moment, g * half_length ** 2 / 3)
+        core = 2 * k * excess <= nu * a * a          # the cavitation edge lies in the unyielded core
+        z_core = np.sqrt(2 * excess * nu / (k + TINY))
+        moment_c = np.where(core, 2 * excess * z_core / 3, moment_c)
+    return 2 * (np.where(cavitated, moment_c, 0.0) - sign * moment)

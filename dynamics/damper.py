@@ -1,0 +1,240 @@
+"""Short magnetorheological squeeze-film damper: the film force of paper section 2, equations 1-10.
+
+Sign convention (derived in DESIGN.md and here): h = c - y cos(phi) - z sin(phi), hdot = dh/dt
+= -vy cos(phi) - vz sin(phi). Mass conservation in the short film gives the axial flow q = -hdot Z;
+a Bingham slit carries q only if |p'| > 2 tau_y / h, and for Z > 0 p' has the sign of hdot, with
+G = |p'| the largest root of  h^3 G^3 - 3 (h^2 tau_y + 4 eta |hdot| Z) G^2 + 4 tau_y^3 = 0.
+The paper prints this as eq. (1) "for hdot > 0", whose physical root is p' = -G < 0, and eq. (2)
+"for hdot < 0", root p' = +G. On Z > 0 with hdot = dh/dt inside the equations, eq. (1) is right
+for hdot < 0 and eq. (2) for hdot > 0: the printed labels are swapped; they hold on the half Z < 0
+(where p' changes sign). Replacing hdot by the closing velocity -dh/dt everywhere does not
+repair them (the viscous term then enters with the wrong sign). tests/test_damper.py and tests/test_bingham.py
+check the choice (cubic residual, |p'| >= 2 tau_y / h, sign of p' against hdot, tau_y -> 0).
+
+Zero squeeze velocity: a Bingham film at rest is a rigid plug that can carry any load up to its
+yield envelope; the force is set-valued there and its limit as |v| -> 0 depends on the direction of
+v. ``force`` returns 0 N at v = 0 exactly (the centre of the set, sign(0) = 0), and the pressure
+is p_A. The bilinear model (``model="bilinear"``) is continuous there: F -> 0 linearly with v.
+
+Current: only B^2 enters (tau_y = k_tau B^2), so the sign of the current does not matter and a
+negative current is accepted: it gives the same force as its magnitude.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dynamics import bingham, quadrature
+from dynamics.errors import DynamicsError, FilmContactError
+from dynamics.law import InductionLaw
+
+MODELS = ("bingham", "bilinear")
+GRADED_PANELS = 3     # geometric panels per side of each zero of hdot for the bilinear model
+
+
+@dataclass(frozen=True)
+class ShortMRDamper:
+    """A short MR squeeze-film damper with an induction law B(h, I).
+
+    Parameters
+    ----------
+    radius : float
+        Journal (inner ring) radius R, m.
+    length : float
+        Damper length L, m.
+    clearance : float
+        Radial clearance c (film thickness when centred), m.
+    viscosity : float
+        Dynamic viscosity eta of the MR fluid (plastic viscosity), Pa s.
+    k_tau : float
+        Yield-stress coefficient in tau_y = k_tau B^2, Pa/T^2 (>= 0).
+    law : InductionLaw
+        B(h, I), T.
+    p_ambient : float
+        Pressure p_A at both ends, Pa.
+    p_cavitation : float
+        Pressure in cavitated regions, Pa (<= p_ambient).
+    model : str
+        "bingham" (the paper) or "bilinear" (regularised: the unyielded core flows as a Newtonian
+        fluid of viscosity kappa * eta; smooth in the velocity, for stiff integrators).
+    kappa : float
+        Viscosity ratio of the bilinear core (> 1); unused by "bingham".
+    nodes : int
+        Gauss nodes per circumferential panel (3 panels per half arc; 2 nodes + 1 uniform samples
+        per half arc locate the cavitation edges and, for "bilinear", the yield onsets, which get
+        4 graded panels each). With 16 the relative force error was below 1e-6 (Bingham) and
+        5e-6 (bilinear, kappa 1e2 ... 1e4) on random states up to eccentricity 0.9 c.
+    """
+
+    radius: float
+    length: float
+    clearance: float
+    viscosity: float
+    k_tau: float
+    law: InductionLaw
+    p_ambient: float = 0.0
+    p_cavitation: float = 0.0
+    model: str = "bingham"
+    kappa: float = 1000.0
+    nodes: int = 16
+    _rules: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        for name in ("radius", "length", "clearance", "viscosity"):
+            _check_number(name, getattr(self, name), minimum=0.0, strict=True)
+        _check_number("k_tau", self.k_tau, minimum=0.0, strict=False)
+        for name in ("p_ambient", "p_cavitation"):
+            _check_number(name, getattr(self, name))
+        if self.p_cavitation > self.p_ambient:
+            raise DynamicsError("p_cavitation", f"{self.p_cavitation} Pa exceeds p_ambient "
+                                f"{self.p_ambient} Pa: the ends could not feed the film")
+        if self.model not in MODELS:
+            raise DynamicsError("model", f"must be one of {MODELS}, got {self.model!r}")
+        _check_number("kappa", self.kappa, minimum=1.0, strict=True)
+        if not isinstance(self.nodes, (int, np.integer)) or isinstance(self.nodes, bool) \
+                or self.nodes < 2:
+            raise DynamicsError("nodes", f"must be an integer >= 2, got {self.nodes!r}")
+        if not callable(getattr(self.law, "B", None)):
+            raise DynamicsError("law", f"needs a method B(h, current), got {self.law!r}")
+        rule = quadrature.smoothstep_rule(int(self.nodes))
+        # samples for the cavitation edges (suction arc) and the yield onsets (whole circle)
+        samples = np.linspace(0.0, 2 * np.pi if self.nu > 0 else np.pi, 4 * int(self.nodes) + 1
+                              if self.nu > 0 else 2 * int(self.nodes) + 1)
+        object.__setattr__(self, "_rules", (rule, samples))
+
+    @property
+    def nu(self):
+        """1 / kappa for the bilinear model, 0 for the Bingham model."""
+        return 1.0 / self.kappa if self.model == "bilinear" else 0.0
+
+    def force(self, y, z, vy, vz, current):
+        """Film force on the journal (eq. 10), N.
+
+        Parameters
+        ----------
+        y, z : float or ndarray
+            Journal displacement in the damper, m; ``hypot(y, z) < clearance``.
+        vy, vz : float or ndarray
+            Journal velocity, m/s.
+        current : float or ndarray
+            Coil current, A (its sign is irrelevant: B^2 enters).
+
+        Returns
+        -------
+        Fy, Fz : float or ndarray
+            Force components, N, of the broadcast shape of the inputs.
+
+        Raises
+        ------
+        DynamicsError
+            A NaN or infinite input (``field`` names it).
+        FilmContactError
+            The film closes somewhere (h <= 0); the message names the state.
+        """
+        state, shape = self._states(y, z, vy, vz, current)
+        load, cos, sin = self._film(*state)
+        fy = -self.radius * np.sum(load * cos, axis=1)
+        fz = -self.radius * np.sum(load * sin, axis=1)
+        if shape == ():
+            return float(fy[0]), float(fz[0])
+        return fy.reshape(shape), fz.reshape(shape)
+
+    def pressure(self, phi, Z, y, z, vy, vz, current):
+        """Film pressure p_d(phi, Z) of one state, Pa, for plots.
+
+        Parameters
+        ----------
+        phi : ndarray
+            Circumferential angles, rad.
+        Z : ndarray
+            Axial positions from the middle plane, m, |Z| <= length / 2.
+        y, z, vy, vz, current : float
+            The state, as in ``force``.
+
+        Returns
+        -------
+        ndarray, shape (len(phi), len(Z))
+        """
+        (y, z, vy, vz, current), _ = self._states(y, z, vy, vz, current)
+        phi = np.asarray(phi, dtype=float)[:, None]
+        zeta = np.minimum(np.abs(np.asarray(Z, dtype=float)), self.length / 2)[None, :]
+        a, k, sign, _, _ = self._local(phi, y, z, vy, vz, current)
+        drop_end = bingham.centre_drop(a, k, self.length / 2, self.nu)[0]
+        drop_z = bingham.centre_drop(a, k, zeta, self.nu)[0]
+        p = self.p_ambient - sign * (drop_end - drop_z)
+        return np.maximum(p, self.p_cavitation)
+
+    def linearised(self, y, z, vy, vz, current, step=1e-3):
+        """Stiffness and damping of the film about a state, by central differences.
+
+        K = -dF/d(y, z) (N/m) and C = -dF/d(vy, vz) (N s/m), 2 x 2 each; the steps are
+        ``step * clearance`` and ``step * max(|v|, clearance * 1 rad/s)``. At v = 0 the Bingham force
+        is not differentiable (see the module docstring): use the bilinear model there.
+        """
+        dx = step * self.clearance
+        dv = step * max(float(np.hypot(vy, vz)), self.clearance)
+        steps = np.array([dx, dx, dv, dv])
+        base = np.array([y, z, vy, vz], dtype=float)
+        states = np.concatenate([base + np.diag(steps), base - np.diag(steps)]).T   # (4, 8)
+        f = np.array(self.force(*states, current))                                  # (2, 8)
+        jac = -(f[:, :4] - f[:, 4:]) / (2 * steps)
+        return jac[:, :2], jac[:, 2:]
+
+    def _states(self, y, z, vy, vz, current):
+        try:
+            stack = np.array((y, z, vy, vz, current), dtype=float)
+        except ValueError:                      # shapes differ: broadcast them first
+            stack = np.array(np.broadcast_arrays(*(np.asarray(x, dtype=float)
+                                                   for x in (y, z, vy, vz, current))))
+        shape = stack.shape[1:]
+        flat = stack.reshape(5, -1)
+        if not np.isfinite(flat).all():
+            for name, x in zip(("y", "z", "vy", "vz", "current"), flat):
+                bad = np.flatnonzero(~np.isfinite(x))
+                if bad.size:
+                    raise DynamicsError(name, f"must be finite, got {x[bad[0]]} (state {bad[0]})")
+        eccentricity = np.hypot(flat[0], flat[1])
+        closed = eccentricity >= self.clearance
+        if np.any(closed):
+            i = int(np.flatnonzero(closed)[0])
+            raise FilmContactError(
+                f"film closed (h <= 0): journal at y = {flat[0][i]:.6g} m, z = {flat[1][i]:.6g} m, "
+                f"eccentricity {eccentricity[i]:.6g} m >= clearance {self.clearance:.6g} m "
+                f"(state {i} of {eccentricity.size})")
+        return flat, shape
+
+    def _local(self, phi, y, z, vy, vz, current):
+        """Plug gradient a (Pa/m), Newtonian coefficient k (Pa/m^2), sign(hdot), cos, sin at phi."""
+        cos, sin = np.cos(phi), np.sin(phi)
+        h = self.clearance - y[:, None] * cos - z[:, None] * sin
+        hdot = -vy[:, None] * cos - vz[:, None] * sin
+        b = self.law.B(h, current[:, None])
+        a = (2 * self.k_tau) * b * b / h
+        k = (12 * self.viscosity) * np.abs(hdot) / (h * h * h)
+        return a, k, np.sign(hdot), cos, sin
+
+    def _film(self, y, z, vy, vz, current):
+        """Film load (Pa m) times weight (rad) at the nodes, and cos, sin there; shape (M, n)."""
+        psi = np.arctan2(vz, vy)[:, None] + np.pi / 2          # start of the suction arc
+        drop_cav = self.p_ambient - self.p_cavitation
+        half = self.length / 2
+        rule, samples = self._rules
+        a, k, _, _, _ = self._local(psi + samples, y, z, vy, vz, current)
+        suction = slice(0, 2 * int(self.nodes) + 1)
+        drop = bingham.centre_drop(a[:, suction], k[:, suction], half, self.nu)[0]
+        edges = quadrature.circle_edges(samples[suction], drop - drop_cav)
+        if self.nu > 0:
+            edges = quadrature.yield_onset_edges(edges, samples, self.nu * a - k * half,
+                                                 GRADED_PANELS)
+        theta, weight = quadrature.panel_rule(edges, rule)
+        a, k, sign, cos, sin = self._local(psi + theta, y, z, vy, vz, current)
+        return weight * bingham.film_load(a, k, sign, half, drop_cav, self.nu), cos, sin
+
+
+def _check_number(name, value, minimum=None, strict=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
+            or not np.isfinite(value):
+        raise DynamicsError(name, f"must be a finite number, got {value!r}")
+    if minimum is not None and (value < minimum or (strict and value == minimum)):
+        relation = ">" if strict else ">="
+        raise DynamicsError(name, f"must be {relation} {minimum}, got {value}")

@@ -1,0 +1,235 @@
+"""Time integration of a run-up, with recording of the outputs and partial results on contact.
+
+The solver is one of scipy's step-by-step integrators, driven one accepted step at a time so that
+every recorded sample survives a failure: if the film closes, :class:`FilmContactError` carries
+the :class:`RunUpResult` up to the last accepted step in ``partial``. Stiff methods (Radau, BDF,
+LSODA) get the Jacobian of :func:`dynamics.runup.jacobian`, one vectorised right-hand side call.
+"""
+
+import dataclasses
+import math
+import time as _time
+
+import numpy as np
+from scipy import integrate as _scipy
+
+from dynamics.errors import DynamicsError, FilmContactError
+from dynamics.rotor import journal_motion
+from dynamics.runup import check_film, damper_forces, jacobian, rhs
+
+METHODS = ("Radau", "BDF", "LSODA", "RK45", "DOP853")
+_IMPLICIT = ("Radau", "BDF", "LSODA")
+
+# velocity scale (1/s) turning the displacement tolerance into one for velocities: about the
+# highest whirl frequency of interest, so a velocity error of atol * scale is a displacement
+# error of atol over one radian of whirl
+_RATE_SCALE = 1.0e3
+
+
+@dataclasses.dataclass(frozen=True)
+class IntegratorSettings:
+    """Numerical settings of the time integration.
+
+    Parameters
+    ----------
+    method : str
+        scipy integrator: "Radau", "BDF", "LSODA" (stiff-capable) or "RK45", "DOP853".
+    rtol : float
+        Relative tolerance (-).
+    atol : float
+        Absolute tolerance on the journal displacements, m; tilts get atol / l (l = largest
+        support distance) and rates those times 1000 1/s.
+    record_interval : float
+        Time between recorded samples, s.
+    max_step : float
+        Largest time step, s (inf: no limit).
+    """
+
+    method: str = "Radau"
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    record_interval: float = 2.5e-4
+    max_step: float = math.inf
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise DynamicsError("method", f"must be one of {', '.join(METHODS)}, got {self.method!r}")
+        for name in ("rtol", "atol", "record_interval", "max_step"):
+            value = getattr(self, name)
+            if not value > 0:
+                raise DynamicsError(name, f"must be positive, got {value!r}")
+
+    def tightened(self, factor=10.0):
+        """The same settings with both tolerances divided by ``factor``."""
+        return dataclasses.replace(self, rtol=self.rtol / factor, atol=self.atol / factor)
+
+
+@dataclasses.dataclass
+class RunUpResult:
+    """Recorded samples of a run-up and the integrator's statistics.
+
+    Attributes
+    ----------
+    time : ndarray, shape (n,)
+        Sample times, s.
+    state : ndarray, shape (8, n)
+        (y, z, phi_y, phi_z) in m, m, rad, rad and their rates in m/s, rad/s.
+    n_rhs : int
+        Right-hand side evaluations by the solver (each a damper call for all supports); the
+        Jacobian's vectorised calls are counted in ``n_jac``.
+    n_jac, n_steps : int
+        Jacobian evaluations and accepted steps.
+    wall_time : float
+        Wall-clock time of the integration, s.
+    complete : bool
+        False when the run stopped early (film contact).
+    """
+
+    time: np.ndarray
+    state: np.ndarray
+    n_rhs: int = 0
+    n_jac: int = 0
+    n_steps: int = 0
+    wall_time: float = 0.0
+    complete: bool = True
+
+
+def tolerance_vector(system, settings):
+    """Absolute tolerance per state component (m, rad, m/s, rad/s), shape (8,)."""
+    lever = max(abs(x) for x in system.rotor.support_positions) or 1.0
+    position = np.array([1.0, 1.0, 1.0 / lever, 1.0 / lever])
+    return settings.atol * np.concatenate([position, _RATE_SCALE * position])
+
+
+class Integration:
+    """A run-up integration advanced piece by piece (``advance_to``), e.g. under a progress bar.
+
+    Parameters
+    ----------
+    system : RunUp
+    settings : IntegratorSettings
+    t_end : float
+        Final time, s.
+    state0 : array-like, shape (8,), optional
+        Initial state (SI); default the centred rotor at rest.
+    """
+
+    def __init__(self, system, settings, t_end, state0=None):
+        self.system, self.settings, self.t_end = system, settings, float(t_end)
+        self.state0 = np.zeros(8) if state0 is None else np.asarray(state0, dtype=float)
+        self._times, self._states = [0.0], [self.state0.copy()]
+        self._next_record = settings.record_interval
+        self._counts = {"n_jac": 0, "n_steps": 0}
+        self._wall = 0.0
+        self._solver = self._make_solver()
+
+    def _make_solver(self):
+        method = getattr(_scipy, self.settings.method)
+        options = dict(rtol=self.settings.rtol, atol=tolerance_vector(self.system, self.settings),
+                       max_step=self.settings.max_step)
+        if self.settings.method in _IMPLICIT:
+            options["jac"] = self._jacobian
+        fun = lambda t, x: rhs(self.system, t, x)  # noqa: E731
+        return method(fun, 0.0, self.state0, self.t_end, **options)
+
+    def _jacobian(self, t, x):
+        self._counts["n_jac"] += 1
+        return jacobian(self.system, t, x)
+
+    @property
+    def t(self):
+        """Time reached so far, s."""
+        return self._solver.t
+
+    def advance_to(self, t_stop):
+        """Integrate up to ``min(t_stop, t_end)`` s (the solver may step slightly past it)."""
+        started = _time.perf_counter()
+        try:
+            while self._solver.status == "running" and self._solver.t < min(t_stop, self.t_end):
+                self._step()
+        except FilmContactError as error:
+            self._wall += _time.perf_counter() - started
+            error.partial = self.result(complete=False)
+            raise
+        self._wall += _time.perf_counter() - started
+
+    def _step(self):
+        t_old = self._solver.t
+        message = self._solver.step()
+        self._counts["n_steps"] += 1
+        if self._solver.status == "failed":
+            raise DynamicsError("integrator", f"the {self.settings.method} solver failed at "
+                                f"t = {t_old:.6g} s: {message}")
+        self._record(t_old)
+        check_film(self.system, self._solver.t, self._solver.y)
+
+    def _record(self, t_old):
+        t_new = self._solver.t
+        interval = self.settings.record_interval
+        n = math.floor((t_new - self._next_record) / interval + 1e-9) + 1
+        if n <= 0:
+            return
+        times = self._next_record + interval * np.arange(n)
+        times = times[times <= self.t_end + 1e-12]
+        if times.size:
+            dense = self._solver.dense_output()
+            self._times.extend(times.tolist())
+            self._states.extend(np.atleast_2d(dense(times).T))
+        self._next_record += interval * n
+
+    def result(self, complete=True):
+        """The samples recorded so far as a :class:`RunUpResult`."""
+        return RunUpResult(time=np.asarray(self._times), state=np.asarray(self._states).T,
+                           n_rhs=int(self._solver.nfev), n_jac=self._counts["n_jac"],
+                           n_steps=self._counts["n_steps"],
+                           wall_time=self._wall, complete=complete)
+
+
+def integrate(system, t_end, settings=None, state0=None):
+    """Integrate a run-up from t = 0 to ``t_end`` (s) and return the :class:`RunUpResult`.
+
+    Raises
+    ------
+    FilmContactError
+        When the film closes; ``error.partial`` holds the result up to then.
+    """
+    run = Integration(system, settings or IntegratorSettings(), t_end, state0)
+    run.advance_to(t_end)
+    return run.result()
+
+
+def outputs(system, result):
+    """Output columns of a run-up, SI units in the names (for CSV files and figures).
+
+    Returns
+    -------
+    dict of str -> ndarray, shape (n,)
+        time, speed, current, the four coordinates, the journal displacement at each support and
+        the damper and transmitted (spring plus damper, acting on the foundation) forces there.
+    """
+    t, x = result.time, result.state
+    columns = {"time_s": t, "omega_rad_per_s": system.speed.omega_at(t)}
+    columns["current_A"] = np.asarray(system.current(t, columns["omega_rad_per_s"]), dtype=float)
+    for i, name in enumerate(("y_m", "z_m", "phi_y_rad", "phi_z_rad")):
+        columns[name] = x[i]
+    forces = _forces_per_sample(system, t, x, columns["current_A"])
+    for i in range(system.rotor.n_supports):
+        b = f"B{i + 1}"
+        columns[f"journal_y_{b}_m"] = forces["y"][i]
+        columns[f"journal_z_{b}_m"] = forces["z"][i]
+        columns[f"damper_force_y_{b}_N"] = forces["damper_y"][i]
+        columns[f"damper_force_z_{b}_N"] = forces["damper_z"][i]
+        # the support pushes the rotor with spring + damper; the foundation gets the reaction
+        columns[f"transmitted_force_y_{b}_N"] = -(forces["spring_y"][i] + forces["damper_y"][i])
+        columns[f"transmitted_force_z_{b}_N"] = -(forces["spring_z"][i] + forces["damper_z"][i])
+    return columns
+
+
+def _forces_per_sample(system, t, x, currents):
+    """Support forces at every sample, in one vectorised damper call (current per sample)."""
+    y, z, vy, vz = journal_motion(system.rotor, x)
+    k = np.asarray(system.rotor.cage_stiffness)[:, None]
+    current = np.broadcast_to(currents, y.shape)
+    dy, dz = damper_forces(system, y, z, vy, vz, current)
+    return {"y": y, "z": z, "spring_y": -k * y, "spring_z": -k * z,
+            "damper_y": dy, "damper_z": dz}

@@ -1,0 +1,78 @@
+"""Induction law of the damper coil: mean film induction B(h, I) = I / (X1 + X2 h).
+
+The fit of the paper (section 4) prints X1 = 0.3431 A/T and X2 = 0.6681 "A/(T m)"; with h in metres
+that X2 would make B independent of h, so the project reads it per millimetre (DESIGN.md):
+X2 = 0.6681 A/(T mm) = 668.1 A/(T m).
+"""
+
+import json
+import math
+import pathlib
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics.errors import DynamicsError
+
+
+@dataclass(frozen=True)
+class InductionLaw:
+    """B = I / (X1 + X2 h): the magnetic circuit as a steel part X1 and a film part X2 h.
+
+    Parameters
+    ----------
+    X1 : float
+        Reluctance-like constant of the steel path and leakage, A/T (> 0).
+    X2 : float
+        Film term per metre of film thickness, A/(T m) (>= 0).
+    """
+
+    X1: float
+    X2: float
+
+    def __post_init__(self):
+        for name in ("X1", "X2"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise DynamicsError(name, f"must be a finite number, got {value!r}")
+        if self.X1 <= 0:
+            raise DynamicsError("X1", f"must be positive (A/T), got {self.X1}")
+        if self.X2 < 0:
+            raise DynamicsError("X2", f"must be non-negative (A/(T m)), got {self.X2}")
+
+    @classmethod
+    def paper(cls):
+        """The paper's fit, X2 read per millimetre: X1 = 0.3431 A/T, X2 = 668.1 A/(T m)."""
+        return cls(X1=0.3431, X2=668.1)
+
+    @classmethod
+    def from_json(cls, path):
+        """Read the top-level "X1" (A/T) and "X2" (A/(T m)) of a calibration.json."""
+        path = pathlib.Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, ValueError) as error:
+            raise DynamicsError("calibration", f"cannot read {path}: {error}") from None
+        if not isinstance(data, dict):
+            raise DynamicsError("calibration", f"{path}: expected a JSON object")
+        for name in ("X1", "X2"):
+            if name not in data:
+                raise DynamicsError(name, f"missing in {path}")
+        return cls(X1=float(data["X1"]), X2=float(data["X2"]))
+
+    def B(self, h, current):
+        """Mean induction in the film, T.
+
+        Parameters
+        ----------
+        h : float or ndarray
+            Film thickness, m (>= 0).
+        current : float or ndarray
+            Coil current, A; broadcast against ``h``. Its sign is the sign of B.
+
+        Returns
+        -------
+        float or ndarray
+            Induction, T, of the broadcast shape.
+        """
+        return np.asarray(current, dtype=float) / (self.X1 + self.X2 * np.asarray(h, dtype=float))

@@ -1,0 +1,260 @@
+"""Speed and current profiles of a run-up.
+
+A speed profile gives, in closed form, the angular speed omega(t) [rad/s], the angular
+acceleration epsilon(t) = d omega / dt [rad/s^2] and the rotation angle of the imbalance
+phi_T(t) = phi_T(0) + integral_0^t omega dt [rad]; equations 15-18 need all three at every time.
+A current profile gives the coil current I(t, omega) [A].
+
+Every method accepts a scalar time or a numpy array of times (s) and returns the same shape.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from dynamics.errors import DynamicsError
+
+
+def _table(field, xs, ys, increasing_name):
+    """Check a (x, value) table: equal lengths, at least two rows, strictly increasing x."""
+    xs = np.asarray(xs, dtype=float)
+    ys = np.asarray(ys, dtype=float)
+    if xs.ndim != 1 or xs.shape != ys.shape or xs.size < 2:
+        raise DynamicsError(field, f"needs two equal-length lists of at least 2 values, "
+                                   f"got {xs.size} and {ys.size}")
+    if not (np.all(np.isfinite(xs)) and np.all(np.isfinite(ys))):
+        raise DynamicsError(field, "values must be finite")
+    if np.any(np.diff(xs) <= 0):
+        raise DynamicsError(field, f"{increasing_name} must be strictly increasing")
+    return xs, ys
+
+
+# --------------------------------------------------------------------------- speed profiles
+
+
+@dataclasses.dataclass(frozen=True)
+class ConstantSpeed:
+    """omega(t) = omega, epsilon = 0, phi_T = phi_T0 + omega t.
+
+    Parameters
+    ----------
+    omega : float
+        Angular speed, rad/s.
+    phi_T0 : float
+        Angle of the imbalance at t = 0, rad.
+    """
+
+    omega: float
+    phi_T0: float = 0.0
+
+    def __post_init__(self):
+        if not math.isfinite(self.omega):
+            raise DynamicsError("omega", f"must be finite, got {self.omega!r}")
+
+    def omega_at(self, t):
+        """Angular speed at ``t`` (s), rad/s."""
+        return np.full_like(np.asarray(t, dtype=float), self.omega)
+
+    def epsilon_at(self, t):
+        """Angular acceleration at ``t`` (s), rad/s^2."""
+        return np.zeros_like(np.asarray(t, dtype=float))
+
+    def angle_at(self, t):
+        """Imbalance angle phi_T at ``t`` (s), rad."""
+        return self.phi_T0 + self.omega * np.asarray(t, dtype=float)
+
+    @property
+    def end_time(self):
+        """Time after which the speed no longer changes, s."""
+        return 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class SineRamp:
+    """The paper's profile: omega_0, then a sine ramp to omega_1, then omega_1 (figure 11).
+
+    With tau = (t - t_start) / duration in [0, 1] and d = omega_1 - omega_0:
+
+        omega   = omega_0 + d (1 - cos(pi tau)) / 2
+        epsilon = d pi / (2 duration) sin(pi tau)            (a half sine: zero at both ends)
+        phi_T   = phi_T0 + omega_0 t + d/2 ((t - t_start) - duration/pi sin(pi tau))
+
+    before the ramp omega = omega_0, after it omega = omega_1 and phi_T grows linearly from its
+    value at the end of the ramp. The acceleration is continuous, so the imbalance load is too.
+
+    Parameters
+    ----------
+    omega_start, omega_end : float
+        Speeds before and after the ramp, rad/s.
+    t_start : float
+        Time at which the ramp starts, s.
+    duration : float
+        Length of the ramp, s (> 0).
+    phi_T0 : float
+        Angle of the imbalance at t = 0, rad.
+    """
+
+    omega_start: float
+    omega_end: float
+    t_start: float
+    duration: float
+    phi_T0: float = 0.0
+
+    def __post_init__(self):
+        if not self.duration > 0:
+            raise DynamicsError("ramp_duration", f"must be positive, got {self.duration!r}")
+        if not self.t_start >= 0:
+            raise DynamicsError("ramp_start", f"must be zero or positive, got {self.t_start!r}")
+
+    def _tau(self, t):
+        return np.clip((np.asarray(t, dtype=float) - self.t_start) / self.duration, 0.0, 1.0)
+
+    def omega_at(self, t):
+        """Angular speed at ``t`` (s), rad/s."""
+        d = self.omega_end - self.omega_start
+        return self.omega_start + 0.5 * d * (1.0 - np.cos(np.pi * self._tau(t)))
+
+    def epsilon_at(self, t):
+        """Angular acceleration at ``t`` (s), rad/s^2 (zero outside the ramp)."""
+        d = self.omega_end - self.omega_start
+        tau = self._tau(t)
+        inside = (tau > 0.0) & (tau < 1.0)
+        return np.where(inside, 0.5 * d * np.pi / self.duration * np.sin(np.pi * tau), 0.0)
+
+    def angle_at(self, t):
+        """Imbalance angle phi_T at ``t`` (s), rad: the exact integral of omega."""
+        t = np.asarray(t, dtype=float)
+        d = self.omega_end - self.omega_start
+        tau = self._tau(t)
+        elapsed = tau * self.duration  # time spent in the ramp so far
+        ramp = 0.5 * d * (elapsed - self.duration / np.pi * np.sin(np.pi * tau))
+        after = np.maximum(t - self.t_start - self.duration, 0.0)
+        return self.phi_T0 + self.omega_start * t + ramp + d * after
+
+    @property
+    def end_time(self):
+        """Time at which the ramp ends, s."""
+        return self.t_start + self.duration
+
+
+@dataclasses.dataclass(frozen=True)
+class SpeedTable:
+    """omega(t) linear between the rows of a table (t_i, omega_i); constant outside it.
+
+    epsilon is the slope of the segment (piecewise constant) and phi_T the exact integral of the
+    piecewise-linear omega. Before t_0 the speed is omega_0, after the last row the last speed.
+
+    Parameters
+    ----------
+    times : sequence of float
+        Strictly increasing times, s (t_0 >= 0).
+    omegas : sequence of float
+        Angular speed at each time, rad/s.
+    phi_T0 : float
+        Angle of the imbalance at t = 0, rad.
+    """
+
+    times: tuple
+    omegas: tuple
+    phi_T0: float = 0.0
+
+    def __post_init__(self):
+        t, w = _table("speed_table", self.times, self.omegas, "times")
+        if t[0] < 0:
+            raise DynamicsError("speed_table", f"times must start at 0 s or later, got {t[0]!r}")
+        object.__setattr__(self, "times", tuple(t))
+        object.__setattr__(self, "omegas", tuple(w))
+
+    def _arrays(self):
+        t = np.concatenate(([0.0], self.times)) if self.times[0] > 0 else np.asarray(self.times)
+        w = np.concatenate(([self.omegas[0]], self.omegas)) if self.times[0] > 0 \
+            else np.asarray(self.omegas)
+        return t, w
+
+    def omega_at(self, t):
+        """Angular speed at ``t`` (s), rad/s."""
+        return np.interp(np.asarray(t, dtype=float), self.times, self.omegas)
+
+    def epsilon_at(self, t):
+        """Angular acceleration at ``t`` (s), rad/s^2: slope of the current segment."""
+        tt, ww = np.asarray(self.times), np.asarray(self.omegas)
+        slopes = np.concatenate(([0.0], np.diff(ww) / np.diff(tt), [0.0]))
+        return slopes[np.searchsorted(tt, np.asarray(t, dtype=float), side="right")]
+
+    def angle_at(self, t):
+        """Imbalance angle phi_T at ``t`` (s), rad: exact integral of the piecewise-linear omega."""
+        t = np.asarray(t, dtype=float)
+        tt, ww = self._arrays()
+        cumulative = np.concatenate(([0.0], np.cumsum(0.5 * (ww[1:] + ww[:-1]) * np.diff(tt))))
+        i = np.clip(np.searchsorted(tt, t, side="right") - 1, 0, len(tt) - 1)
+        dt = t - tt[i]
+        w_here = self.omega_at(t)
+        # trapezoid from the row start to t (exact for linear omega), constant past the last row
+        return self.phi_T0 + cumulative[i] + 0.5 * (ww[i] + w_here) * dt
+
+    @property
+    def end_time(self):
+        """Time of the last row, s."""
+        return self.times[-1]
+
+
+# --------------------------------------------------------------------------- current profiles
+
+
+@dataclasses.dataclass(frozen=True)
+class ConstantCurrent:
+    """I = current (A) at all times and speeds."""
+
+    current: float
+
+    def __post_init__(self):
+        if not (math.isfinite(self.current) and self.current >= 0):
+            raise DynamicsError("current", f"must be finite and >= 0 A, got {self.current!r}")
+
+    def __call__(self, t, omega):
+        """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
+        return np.full_like(np.asarray(omega, dtype=float), self.current)
+
+
+@dataclasses.dataclass(frozen=True)
+class CurrentVsSpeed:
+    """I(omega) linear between the rows of (omega_i, I_i); the end values outside the table.
+
+    The paper's controlled case (figure 17) raises the current only while the rotor passes the
+    critical speed: a table that is 1 A, then 2 A over a speed window, then 1 A again.
+    """
+
+    speeds: tuple
+    currents: tuple
+
+    def __post_init__(self):
+        w, i = _table("current_table", self.speeds, self.currents, "speeds")
+        if np.any(i < 0):
+            raise DynamicsError("current_table", "currents must be >= 0 A")
+        object.__setattr__(self, "speeds", tuple(w))
+        object.__setattr__(self, "currents", tuple(i))
+
+    def __call__(self, t, omega):
+        """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
+        return np.interp(np.asarray(omega, dtype=float), self.speeds, self.currents)
+
+
+@dataclasses.dataclass(frozen=True)
+class CurrentVsTime:
+    """I(t) linear between the rows of (t_i, I_i); the end values outside the table."""
+
+    times: tuple
+    currents: tuple
+
+    def __post_init__(self):
+        t, i = _table("current_table", self.times, self.currents, "times")
+        if np.any(i < 0):
+            raise DynamicsError("current_table", "currents must be >= 0 A")
+        object.__setattr__(self, "times", tuple(t))
+        object.__setattr__(self, "currents", tuple(i))
+
+    def __call__(self, t, omega):
+        """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
+        return np.interp(np.asarray(t, dtype=float), self.times, self.currents) + 0.0 * np.asarray(
+            omega, dtype=float)

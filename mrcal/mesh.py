@@ -1,0 +1,83 @@
+"""``mrcal mesh``: mesh the damper cross-section, export it (VTU, MSH) and draw it (paper fig. 4).
+
+Outputs: mesh.vtu and mesh.msh (cell data "region" / gmsh physical groups = geometry.regions
+tags), mesh.png (tagged cross-section with the mesh), mesh_film_zoom.png (film layers),
+mesh.json (sizes and the tag table).
+"""
+
+import logging
+
+import numpy as np
+
+from geometry.export import write_mesh
+from geometry.regions import FILM_BOTTOM, FILM_TOP, NAMES
+from mrcal.output import save_figure, write_json
+from mrcal.schema.magnetics import section_of, spacing_of
+
+log = logging.getLogger("mrcal")
+
+HELP = "mesh the damper cross-section; writes mesh.vtu, mesh.msh, mesh.png and mesh.json"
+
+
+def add_arguments(parser):
+    parser.add_argument("--quick", action="store_true",
+                        help="coarse mesh (mesh.quick_resolution)")
+    parser.add_argument("--eccentricity-mm", type=float, default=0.0, metavar="E",
+                        help="vertical displacement of the inner assembly, mm (default 0: "
+                             "concentric); the top film is c - E, the bottom one c + E")
+
+
+def film_layers(tagged_mesh, tag):
+    """Number of element layers across a film (distinct y levels of its nodes minus one)."""
+    nodes = np.unique(tagged_mesh.triangles[:, tagged_mesh.tags == tag])
+    return int(np.unique(np.round(tagged_mesh.points[1, nodes], 12)).size - 1)
+
+
+def mesh_summary(tagged_mesh, section):
+    """Sizes of the mesh and the film layer counts, JSON-ready."""
+    from fem import p2_basis
+    counts = {NAMES[t]: int(np.sum(tagged_mesh.tags == t)) for t in sorted(NAMES)}
+    return {"elements": tagged_mesh.n_elements, "nodes": tagged_mesh.n_nodes,
+            "dofs_P2": p2_basis(tagged_mesh).N, "eccentricity_m": section.eccentricity,
+            "film_layers": {"top": film_layers(tagged_mesh, FILM_TOP),
+                            "bottom": film_layers(tagged_mesh, FILM_BOTTOM)},
+            "elements_per_region": counts, "region_tags": {str(t): n for t, n in NAMES.items()},
+            "box_m": list(section.box)}
+
+
+def figure_mesh(tagged_mesh, section, zoom=False):
+    """Tagged cross-section with its mesh; ``zoom`` frames the right end of the top film."""
+    import matplotlib.pyplot as plt
+    from fem.plots import plot_regions
+    fig, ax = plt.subplots(figsize=(8, 7) if not zoom else (8, 4))
+    plot_regions(ax, tagged_mesh, edge_width=0.4 if zoom else 0.08)
+    if zoom:
+        x_end, y_film = section.damper_length / 2, section.ring_radius + section.eccentricity
+        ax.set_xlim(1e3 * (x_end - 5e-3), 1e3 * (x_end + section.coil_width + 2e-3))
+        ax.set_ylim(1e3 * (y_film - 3e-3), 1e3 * (y_film + section.clearance + 3e-3))
+        ax.set_title("mesh at the end of the top film (element layers across the film)")
+    else:
+        half_x, half_y, box = section.inner_ring_length / 2, section.housing_radius, section.box
+        ax.set_xlim(-1e3 * (half_x + 10e-3), 1e3 * (half_x + 10e-3))
+        ax.set_ylim(-1e3 * (half_y + 10e-3), 1e3 * (half_y + 10e-3))
+        ax.set_title(f"damper cross-section: {tagged_mesh.n_elements} P2 triangles; far "
+                     f"boundary {1e3 * (box[1] - box[0]):.0f} x {1e3 * (box[3] - box[2]):.0f} mm "
+                     "(not shown)", fontsize=9)
+    return fig
+
+
+def execute(study, out, args):
+    section = section_of(study, eccentricity=getattr(args, "eccentricity_mm", 0.0) * 1e-3)
+    from geometry import mesh_section
+    tagged = mesh_section(section, spacing_of(study, bool(getattr(args, "quick", False))))
+    write_mesh(out / "mesh.vtu", tagged)
+    write_mesh(out / "mesh.msh", tagged)
+    summary = mesh_summary(tagged, section)
+    write_json(out / "mesh.json", summary)
+    if study.si("outputs")["figures"]:
+        dpi = study.si("outputs")["dpi"]
+        save_figure(figure_mesh(tagged, section), out / "mesh.png", dpi=dpi)
+        save_figure(figure_mesh(tagged, section, zoom=True), out / "mesh_film_zoom.png", dpi=dpi)
+    log.info("mesh: %d triangles, %d nodes, %d P2 dofs; film layers %s", summary["elements"],
+             summary["nodes"], summary["dofs_P2"], summary["film_layers"])
+    return {k: summary[k] for k in ("elements", "nodes", "dofs_P2", "film_layers")}

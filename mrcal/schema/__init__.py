@@ -1,0 +1,32 @@
+"""The configuration schema, assembled from one module per area of the chain.
+
+Each module defines ``SECTIONS = {section: {name: Param}}`` and may define ``validate(study)``,
+which builds its library objects so that every cross-field check runs before any computation.
+"""
+
+import importlib
+
+MODULES = ("mrcal.schema.magnetics", "mrcal.schema.dynamics", "mrcal.schema.outputs")
+
+
+def _modules():
+    return [importlib.import_module(name) for name in MODULES]
+
+
+def load_schema():
+    """The whole schema: ``{section: {name: Param}}`` in the order a study file lists them."""
+    schema = {}
+    for module in _modules():
+        for section, params in module.SECTIONS.items():
+            if section in schema:
+                raise RuntimeError(f"section {section!r} defined twice in the schema")
+            schema[section] = params
+    return schema
+
+
+def validate(study):
+    """Run every area's cross-field validation on ``study`` (raises ConfigError)."""
+    for module in _modules():
+        check = getattr(module, "validate", None)
+        if check is not None:
+            check(study)

@@ -1,0 +1,129 @@
+"""Sections of the magnetic calibration: [geometry], [materials], [mesh], [sweep].
+
+The paper (Zapomel & Ferfecki 2009, section 4) gives the coil data, the permeabilities, the nominal
+film and the swept range; every other dimension of the damper of Forte et al. is reconstructed
+here as an assumption. The reconstruction was chosen as follows (see DESIGN.md):
+  * layout: each coil's flux crosses the film once and returns through the cage spring, which is
+    what the paper's X2 = 1 / (mu0 * 5 * 240) implies;
+  * radial stack (shaft, sleeve, bearing, inner ring) of a small test-rig damper, round millimetres;
+  * the steel path (spring web, casing plate, inner ring) sets X1; the cage spring web width was
+    picked from a scan of 2, 3 and 4 mm (X1 = 0.40, 0.32, 0.28 A/T at the other defaults) as the
+    round value nearest the paper's X1, and is reported as such: X1 is not a prediction.
+"""
+
+from mrcal.config import Param
+
+_GEOMETRY = {
+    "shaft_radius": Param(15.0, "mm", "radius of the steel shaft (assumed test-rig size)",
+                          check="positive"),
+    "sleeve_radius": Param(20.0, "mm", "outer radius of the aluminium sleeve on the shaft "
+                           "(assumed: 5 mm wall)", check="positive"),
+    "bearing_radius": Param(30.0, "mm", "outer radius of the ball bearing, modelled as a solid "
+                            "steel ring (assumed: 10 mm section of a 6206-size bearing)",
+                            check="positive"),
+    "ring_radius": Param(35.0, "mm", "outer radius R of the inner ring = film inner radius "
+                         "(assumed: 5 mm ring wall)", check="positive"),
+    "clearance": Param(2.5, "mm", "nominal film thickness c (paper: films (2.5-2.5) mm "
+                       "concentric, 0.25-4.75 mm eccentric)", source="paper", check="positive"),
+    "damper_length": Param(30.0, "mm", "axial length L of the film and of the outer ring "
+                           "(assumed; short damper L/2R = 0.43)", check="positive"),
+    "bearing_length": Param(30.0, "mm", "axial length of the bearing and sleeve (assumed equal "
+                            "to the damper length)", check="positive"),
+    "coil_width": Param(8.0, "mm", "axial width of each coil; its radial height follows from "
+                        "the coil area turns / current density (assumed)", check="positive"),
+    "casing_thickness": Param(5.0, "mm", "thickness of the steel casing plate over the coils "
+                              "(assumed)", check="positive"),
+    "spring_width": Param(3.0, "mm", "axial width of the flexible cage-spring web and of the "
+                          "casing end wall it joins: the narrowest steel path, it sets X1; chosen "
+                          "from a 2/3/4 mm scan as the value nearest the paper's X1 (assumed)",
+                          check="positive"),
+    "turns": Param(240, None, "turns per coil", source="paper", check="positive"),
+    "wire_diameter": Param(0.63, "mm", "copper wire diameter (checked against the coil area)",
+                           source="paper", check="positive"),
+    "current_density_per_ampere": Param(
+        1.76e6, "A_per_m2", "coil current density at a current of 1 A (it fixes the coil area "
+        "240 / 1.76e6 = 136 mm^2)", source="paper", check="positive"),
+    "max_current": Param(2.0, "A", "maximum coil current", source="paper", check="positive"),
+    "air_margin": Param(60.0, "mm", "air between the damper and the far boundary (A_z = 0) on "
+                        "every side; doubling it changes the film induction by < 0.5 % "
+                        "(tests/test_fem_boundary.py)", source="choice", check="positive"),
+}
+
+_MATERIALS = {
+    "mu_r_steel": Param(2000.0, None, "relative permeability of the steel parts (rings, casings, "
+                        "spring, bearing, shaft); linear, no saturation", source="paper",
+                        check="positive"),
+    "mu_r_mr_fluid": Param(5.0, None, "relative permeability of the MR fluid", source="paper",
+                           check="positive"),
+    "mu_r_aluminium": Param(1.0, None, "relative permeability of the aluminium sleeve (paper: "
+                            "all other parts 1)", source="paper", check="positive"),
+    "mu_r_copper": Param(1.0, None, "relative permeability of the coils (paper: all other "
+                         "parts 1)", source="paper", check="positive"),
+}
+
+_MESH = {
+    "size": Param(1.0, "mm", "cell size inside the damper at resolution 1 (about 22 000 P2 "
+                  "triangles, the paper's 'approximately 20 000')", source="choice",
+                  check="positive"),
+    "resolution": Param(1.0, None, "refinement factor: sizes are divided by it (2 gives about "
+                        "4 times the elements)", source="choice", check="positive"),
+    "quick_resolution": Param(0.4, None, "resolution used by --quick (smoke tests, about 6 000 "
+                              "triangles)", source="choice", check="positive"),
+    "film_layers": Param(4, None, "minimum element layers across each film, at any eccentricity",
+                         source="choice", check="positive"),
+    "growth": Param(1.3, None, "size ratio of neighbouring cells in the air margin",
+                    source="choice", check="positive"),
+}
+
+_SWEEP = {
+    "film_min": Param(0.25, "mm", "thinnest film of the sweep", source="paper", check="positive"),
+    "film_max": Param(4.75, "mm", "thickest film of the sweep", source="paper", check="positive"),
+    "positions": Param(10, None, "eccentric positions from concentric to the extreme one; each "
+                       "gives a top and a bottom film (19 distinct thicknesses by default)",
+                       source="choice", check="positive"),
+    "quick_positions": Param(4, None, "eccentric positions used by --quick", source="choice",
+                             check="positive"),
+    "currents": Param([0.5, 1.0, 1.5, 2.0], "A", "coil currents of the B(h) table (the paper's "
+                      "figure 8 values are not legible in the text; up to the 2 A maximum)",
+                      check="positive"),
+}
+
+SECTIONS = {"geometry": _GEOMETRY, "materials": _MATERIALS, "mesh": _MESH, "sweep": _SWEEP}
+
+
+def section_of(study, eccentricity=0.0):
+    """The damper cross-section (geometry.DamperSection) of a study, in SI."""
+    from geometry import DamperSection
+    return study.build("geometry", DamperSection, eccentricity=eccentricity)
+
+
+def materials_of(study):
+    """The materials (fem.Materials) of a study."""
+    from fem import Materials
+    return study.build("materials", Materials)
+
+
+def spacing_of(study, quick=False):
+    """The mesh spacing (geometry.MeshSpacing); ``quick`` uses mesh.quick_resolution."""
+    from geometry import MeshSpacing
+    extra = {"resolution": study.si("mesh")["quick_resolution"]} if quick else {}
+    return study.build("mesh", MeshSpacing, **extra)
+
+
+def sweep_of(study, quick=False):
+    """The film sweep (mrcal.sweep.FilmSweep); ``quick`` uses sweep.quick_positions."""
+    from mrcal.sweep import FilmSweep
+    geometry = study.si("geometry")
+    extra = {"positions": study.si("sweep")["quick_positions"]} if quick else {}
+    return study.build("sweep", FilmSweep, clearance=geometry["clearance"],
+                       max_current=geometry["max_current"], **extra)
+
+
+def validate(study):
+    """Build every magnetic dataclass so that all cross-field checks run before computing."""
+    section_of(study)
+    materials_of(study)
+    spacing_of(study)
+    spacing_of(study, quick=True)
+    sweep_of(study)
+    sweep_of(study, quick=True)

@@ -1,0 +1,130 @@
+"""The FEM sweep over film thickness: one solve per eccentric position serves every current.
+
+Each eccentric position e of the inner assembly gives two films at once, h = c - e on top and
+c + e at the bottom (the paper's "(0.25-4.75) mm" case), so positions from 0 to c - h_min cover
+the whole range. The materials are linear, so A_z is solved at 1 A and scaled to each current.
+All positions share one mesh topology (geometry.mesher).
+"""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from fem import film_means, solve_section
+from fem.linear_solver import factorized_solve
+from geometry import GeometryError, mesh_section
+from geometry.errors import mm
+from geometry.regions import FILM_NAME
+from mrcal.progress import progress
+
+REFERENCE_CURRENT = 1.0  # A; any value would do, the problem is linear
+
+
+@dataclass(frozen=True)
+class FilmSweep:
+    """Film thicknesses and currents of the calibration sweep (SI units).
+
+    Parameters
+    ----------
+    film_min, film_max : float
+        Thinnest and thickest film, m.
+    positions : int
+        Number of eccentric positions from concentric to the extreme one (>= 2).
+    currents : tuple of float
+        Coil currents, A.
+    clearance : float
+        Nominal film c, m.
+    max_current : float
+        Largest admissible coil current, A.
+    """
+
+    film_min: float
+    film_max: float
+    positions: int
+    currents: tuple
+    clearance: float
+    max_current: float
+
+    def __post_init__(self):
+        c = self.clearance
+        if not 0.0 < self.film_min < c:
+            raise GeometryError("film_min", f"{mm(self.film_min)} must lie between 0 and the "
+                                f"clearance {mm(c)}")
+        if not c < self.film_max < 2 * c:
+            raise GeometryError("film_max", f"{mm(self.film_max)} must lie between the "
+                                f"clearance {mm(c)} and 2c (the other film would close)")
+        if not (isinstance(self.positions, int) and self.positions >= 2):
+            raise GeometryError("positions", f"must be an integer >= 2, got {self.positions!r}")
+        currents = np.asarray(self.currents, dtype=float)
+        if currents.size == 0 or np.any(currents <= 0) or np.any(currents > self.max_current):
+            raise GeometryError("currents", f"each current must lie in (0, {self.max_current:g}] "
+                                f"A, got {list(self.currents)}")
+
+    def eccentricities(self):
+        """Eccentric positions e, m, from 0 to the one reaching the farther end of the range."""
+        e_max = max(self.clearance - self.film_min, self.film_max - self.clearance)
+        return np.linspace(0.0, e_max, self.positions)
+
+    def in_range(self, h):
+        """True for film thicknesses (m) inside [film_min, film_max] (round-off tolerant)."""
+        tol = 1e-9 * self.clearance
+        return (h >= self.film_min - tol) & (h <= self.film_max + tol)
+
+
+@dataclass
+class PositionResult:
+    """Solution of one eccentric position and its timings (s)."""
+
+    eccentricity: float
+    mesh: object
+    solution: object
+    means: dict
+    time_mesh_s: float
+    time_solve_s: float
+    time_post_s: float
+
+
+def solve_position(section, materials, spacing, eccentricity, solver=factorized_solve):
+    """Mesh, solve at the reference current and average the films at one eccentricity (m).
+
+    ``solver`` is a factory of fem.linear_solver (the benchmark swaps in scipy's spsolve).
+    """
+    t0 = time.perf_counter()
+    moved = section.with_eccentricity(eccentricity)
+    mesh = mesh_section(moved, spacing)
+    t1 = time.perf_counter()
+    solution = solve_section(mesh, materials, moved.current_density_per_ampere, REFERENCE_CURRENT,
+                             solver)
+    t2 = time.perf_counter()
+    means = film_means(solution.basis, solution.a, solution.tags)
+    t3 = time.perf_counter()
+    return PositionResult(eccentricity, mesh, solution, means, t1 - t0, t2 - t1, t3 - t2)
+
+
+def run_sweep(section, materials, spacing, sweep, solver=factorized_solve):
+    """Solve every eccentric position of ``sweep``; returns a list of PositionResult."""
+    return [solve_position(section, materials, spacing, e, solver)
+            for e in progress(sweep.eccentricities(), total=sweep.positions, desc="FEM sweep")]
+
+
+def induction_table(results, sweep):
+    """One row per film and current, as CSV columns with units.
+
+    Mean |B| and the mean outward normal component over each whole film region, scaled linearly
+    from the reference current.
+    """
+    rows = []
+    for result in results:
+        for tag, (b_abs, b_normal) in result.means.items():
+            sign = 1.0 if FILM_NAME[tag] == "bottom" else -1.0
+            h = sweep.clearance + sign * result.eccentricity
+            if not sweep.in_range(h):
+                continue
+            for current in sweep.currents:
+                scale = current / REFERENCE_CURRENT
+                rows.append((h, current, b_abs * scale, b_normal * scale, result.eccentricity,
+                             FILM_NAME[tag]))
+    names = ("film_thickness_m", "current_A", "B_mean_abs_T", "B_mean_normal_T",
+             "eccentricity_m", "film")
+    return {name: np.array([row[k] for row in rows]) for k, name in enumerate(names)}

@@ -1,0 +1,84 @@
+"""Unit tokens of configuration keys.
+
+A configuration key states its unit as a suffix (``clearance_mm``). Each token maps to a
+physical dimension and the factor that converts a value in that unit to SI, so a user may write
+any unit of the right dimension (``clearance_um = 2500``) and the code sees SI floats only.
+"""
+
+import math
+
+# token -> (dimension, factor to SI, human-readable symbol)
+UNITS = {
+    "m": ("length", 1.0, "m"),
+    "cm": ("length", 1e-2, "cm"),
+    "mm": ("length", 1e-3, "mm"),
+    "um": ("length", 1e-6, "µm"),
+    "A": ("current", 1.0, "A"),
+    "mA": ("current", 1e-3, "mA"),
+    "T": ("induction", 1.0, "T"),
+    "mT": ("induction", 1e-3, "mT"),
+    "Pa": ("pressure", 1.0, "Pa"),
+    "kPa": ("pressure", 1e3, "kPa"),
+    "MPa": ("pressure", 1e6, "MPa"),
+    "bar": ("pressure", 1e5, "bar"),
+    "Pa_s": ("viscosity", 1.0, "Pa s"),
+    "mPa_s": ("viscosity", 1e-3, "mPa s"),
+    "kg": ("mass", 1.0, "kg"),
+    "g": ("mass", 1e-3, "g"),
+    "kg_m2": ("inertia", 1.0, "kg m²"),
+    "N": ("force", 1.0, "N"),
+    "N_per_m": ("stiffness", 1.0, "N/m"),
+    "N_per_mm": ("stiffness", 1e3, "N/mm"),
+    "MN_per_m": ("stiffness", 1e6, "MN/m"),
+    "N_s_per_m": ("damping", 1.0, "N s/m"),
+    "rad_per_s": ("angular_speed", 1.0, "rad/s"),
+    "rpm": ("angular_speed", 2.0 * math.pi / 60.0, "rpm"),
+    "Hz": ("angular_speed", 2.0 * math.pi, "Hz"),
+    "rad_per_s2": ("angular_acceleration", 1.0, "rad/s²"),
+    "s": ("time", 1.0, "s"),
+    "ms": ("time", 1e-3, "ms"),
+    "A_per_T": ("reluctance_offset", 1.0, "A/T"),
+    "A_per_T_m": ("reluctance_slope", 1.0, "A/(T m)"),
+    "A_per_T_mm": ("reluctance_slope", 1e3, "A/(T mm)"),
+    "Pa_per_T2": ("yield_coefficient", 1.0, "Pa/T²"),
+    "kPa_per_T2": ("yield_coefficient", 1e3, "kPa/T²"),
+    "A_per_m2": ("current_density", 1.0, "A/m²"),
+    "A_per_mm2": ("current_density", 1e6, "A/mm²"),
+    "rad": ("angle", 1.0, "rad"),
+    "deg": ("angle", math.pi / 180.0, "°"),
+    "m_per_s2": ("acceleration", 1.0, "m/s²"),
+    "kg_m": ("imbalance", 1.0, "kg m"),
+    "g_mm": ("imbalance", 1e-6, "g mm"),
+}
+
+
+def dimension(token):
+    """Physical dimension of a unit token, e.g. ``"length"`` for ``"mm"``."""
+    return UNITS[token][0]
+
+
+def to_si(value, token):
+    """Convert ``value`` (a number, or a list of numbers) given in ``token`` to SI floats."""
+    factor = UNITS[token][1]
+    if isinstance(value, (list, tuple)):
+        return tuple(float(v) * factor for v in value)
+    return float(value) * factor
+
+
+def from_si(value, token):
+    """Convert an SI value (number or sequence) into the unit ``token``."""
+    factor = UNITS[token][1]
+    if isinstance(value, (list, tuple)):
+        return [float(v) / factor for v in value]
+    return float(value) / factor
+
+
+def symbol(token):
+    """Readable unit symbol for documentation, e.g. ``"A/(T mm)"``."""
+    return UNITS[token][2]
+
+
+def same_dimension(token):
+    """Unit tokens a user may write instead of ``token``."""
+    dim = dimension(token)
+    return [t for t, (d, _, _) in UNITS.items() if d == dim]

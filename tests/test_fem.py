@@ -1,0 +1,168 @@
+"""The damper FEM: linearity, symmetry, mesh convergence, far boundary, a known-answer rate."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from skfem import LinearForm
+
+from fem import Materials, film_means, flux_density, solve_section
+from fem.linear_solver import default_spsolve
+from fem.magnetostatic import assemble, p2_basis, solve_insulated
+from geometry import MeshSpacing, Rect, mesh_rectangles, mesh_section, section_example
+from geometry import regions as R
+
+EXTREME = 2.25e-3  # the (0.25-4.75) mm position
+
+
+def film_induction(section, spacing=None, current=1.0, materials=Materials()):
+    mesh = mesh_section(section, spacing)
+    solution = solve_section(mesh, materials, section.current_density_per_ampere, current)
+    return film_means(solution.basis, solution.a, solution.tags)
+
+
+@pytest.fixture(scope="module")
+def reference():
+    """Film means of the default mesh, concentric and extreme."""
+    return {e: film_induction(section_example(e)) for e in (0.0, EXTREME)}
+
+
+def test_induction_is_linear_in_the_current():
+    # linear materials: B(1.7 A) = 1.7 B(1 A) to round-off (separate assembly and solve)
+    s = section_example(EXTREME)
+    one, other = film_induction(s, current=1.0), film_induction(s, current=1.7)
+    for tag in one:
+        assert np.allclose(np.array(other[tag]) / 1.7, one[tag], rtol=1e-9, atol=0)
+
+
+def test_superposition_of_the_two_coils():
+    # A of both coils = A of the left coils + A of the right coils (relative 1e-9)
+    s = section_example(EXTREME)
+    mesh = mesh_section(s)
+    basis = p2_basis(mesh)
+    from fem.materials import current_density, reluctivity
+    nu = reluctivity(mesh.tags, Materials())
+    left = {R.COIL_LEFT_TOP: 1, R.COIL_LEFT_BOTTOM: -1}
+    right = {R.COIL_RIGHT_TOP: -1, R.COIL_RIGHT_BOTTOM: 1}
+    solves = [solve_insulated(basis, *assemble(basis, nu, current_density(
+        mesh.tags, 1.76e6, 1.0, signs))) for signs in (left, right, {**left, **right})]
+    assert np.linalg.norm(solves[0] + solves[1] - solves[2]) < 1e-9 * np.linalg.norm(solves[2])
+
+
+def test_concentric_films_see_equal_induction(reference):
+    # the concentric mesh is mirror-symmetric about y = 0 (see geometry.mesher), so top and
+    # bottom agree to the solver's round-off
+    means = reference[0.0]
+    assert means[R.FILM_TOP][0] == pytest.approx(means[R.FILM_BOTTOM][0], rel=1e-9)
+    assert means[R.FILM_TOP][1] == pytest.approx(means[R.FILM_BOTTOM][1], rel=1e-9)
+
+
+def test_thin_film_carries_more_induction(reference):
+    means = reference[EXTREME]
+    assert means[R.FILM_TOP][0] > 3 * means[R.FILM_BOTTOM][0]
+
+
+def test_mean_normal_component_is_nearly_the_mean_magnitude(reference):
+    # the film field is almost homogeneous and radial (paper fig. 7)
+    for means in reference.values():
+        for b_abs, b_normal in means.values():
+            assert 0.995 * b_abs < b_normal <= b_abs
+
+
+def test_refined_mesh_changes_the_film_induction_by_less_than_half_a_percent(reference):
+    for e, means in reference.items():
+        fine = film_induction(section_example(e), MeshSpacing(resolution=2.0))
+        for tag in means:
+            assert abs(fine[tag][0] / means[tag][0] - 1) < 5e-3
+
+
+def test_doubling_the_air_box_changes_the_film_induction_by_less_than_half_a_percent(reference):
+    for e, means in reference.items():
+        far = film_induction(dataclasses.replace(section_example(e), air_margin=120e-3))
+        for tag in means:
+            assert abs(far[tag][0] / means[tag][0] - 1) < 5e-3
+
+
+def test_spsolve_baseline_gives_the_same_field():
+    s = section_example(EXTREME)
+    mesh = mesh_section(s, MeshSpacing(resolution=0.5))
+    ours = solve_section(mesh, Materials(), 1.76e6)
+    base = solve_section(mesh, Materials(), 1.76e6, solver=default_spsolve)
+    assert np.linalg.norm(ours.a - base.a) < 1e-9 * np.linalg.norm(base.a)
+
+
+# A known answer: A = sin(pi x) sin(pi y) on the unit square, -lap A = 2 pi^2 A (nu = 1)
+@LinearForm
+def manufactured_source(v, w):
+    x, y = w.x
+    return 2 * np.pi ** 2 * np.sin(np.pi * x) * np.sin(np.pi * y) * v
+
+
+def induction_error(size):
+    """L2 error of B = curl A on a graded tensor grid of the unit square."""
+    rects = [Rect(R.INNER_RING, 0.3, 0.55, 0.2, 0.7)]  # extra grid lines: non-uniform cells
+    mesh = mesh_rectangles(rects, rects, (0, 1, 0, 1), MeshSpacing(size=size), ((0, 1), (0, 1)))
+    basis = p2_basis(mesh)
+    K, _ = assemble(basis, np.ones(mesh.n_elements), np.zeros(mesh.n_elements))
+    a = solve_insulated(basis, K, manufactured_source.assemble(basis))
+    bx, by = flux_density(basis, a)
+    x, y = basis.mapping.F(basis.X)  # quadrature points, shape (2, n_elements, n_points)
+    ex = bx - np.pi * np.sin(np.pi * x) * np.cos(np.pi * y)
+    ey = by + np.pi * np.cos(np.pi * x) * np.sin(np.pi * y)
+    return np.sqrt(np.sum((ex ** 2 + ey ** 2) * basis.dx))
+
+
+def test_induction_error_falls_at_the_p2_rate():
+    # P2: the gradient error is O(h^2); an observed order within 0.2 of 2 on halving h
+    errors = [induction_error(h) for h in (0.1, 0.05, 0.025)]
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(np.abs(rates - 2.0) < 0.2), rates
+
+
+def test_nested_dissection_is_a_permutation_and_solves_like_minimum_degree():
+    from fem.linear_solver import factorized_solve
+    from fem.ordering import nested_dissection
+    from skfem import condense
+    mesh = mesh_section(section_example(EXTREME), MeshSpacing(resolution=0.5))
+    basis = p2_basis(mesh)
+    from fem.materials import current_density, reluctivity
+    K, f = assemble(basis, reluctivity(mesh.tags, Materials()), current_density(mesh.tags, 1.76e6))
+    K_ii, f_i, _, interior = condense(K, f, D=basis.get_dofs())
+    perm = nested_dissection(basis.doflocs, interior)
+    assert np.array_equal(np.sort(perm), np.arange(len(interior)))
+    x_nd, x_md = factorized_solve(K_ii, perm)(f_i), factorized_solve(K_ii)(f_i)
+    assert np.linalg.norm(x_nd - x_md) < 1e-9 * np.linalg.norm(x_md)
+
+
+def test_nested_dissection_declines_points_off_a_lattice():
+    from fem.ordering import nested_dissection
+    points = np.array([[0.0, 1.0, 0.5], [0.0, 0.0, 0.7]])
+    assert nested_dissection(points, np.arange(3)) is None
+
+
+def test_field_export_carries_potential_and_induction(tmp_path):
+    import meshio
+    from fem.export import write_field_vtu
+    s = section_example()
+    mesh = mesh_section(s, MeshSpacing(resolution=0.4))
+    solution = solve_section(mesh, Materials(), s.current_density_per_ampere)
+    read = meshio.read(write_field_vtu(tmp_path / "field.vtu", mesh, solution, 2.0))
+    assert read.point_data["A_z_Wb_per_m"].shape == (mesh.n_nodes,)
+    b = read.cell_data["B_abs_T"][0]
+    films = np.isin(mesh.tags, [R.FILM_TOP, R.FILM_BOTTOM])
+    means = film_means(solution.basis, solution.scaled(2.0), solution.tags)
+    assert b[films].mean() == pytest.approx(means[R.FILM_TOP][0], rel=0.05)  # equal-size cells
+
+
+@pytest.mark.slow
+def test_twice_refined_mesh_and_observed_rate_on_the_damper(reference):
+    # resolutions 1, 2, 4 (h, h/2, h/4; ~250 000 triangles at 4): changes below 0.5 %, and the
+    # observed order of the film mean (Richardson, three meshes) is positive and finite
+    for e, means in reference.items():
+        values = [means] + [film_induction(section_example(e), MeshSpacing(resolution=r))
+                            for r in (2.0, 4.0)]
+        for tag in means:
+            b = np.array([v[tag][0] for v in values])
+            assert np.all(np.abs(b[1:] / b[0] - 1) < 5e-3)
+            order = np.log2(abs(b[1] - b[0]) / abs(b[2] - b[1]))
+            assert 0.5 < order < 4.0, order
