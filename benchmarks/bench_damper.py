@@ -46,7 +46,7 @@ def random_states(n, seed=0):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--n-phi", type=int, default=4000, help="brute-force grid around (-)")
+    parser.add_argument("--n-phi", type=int, default=24000, help="brute-force grid around (-)")
     parser.add_argument("--n-z", type=int, default=201, help="brute-force grid along L/2 (-)")
     args = parser.parse_args(argv)
 

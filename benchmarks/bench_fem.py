@@ -1,6 +1,6 @@
 """Speed of the magnetostatic FEM and of the default `mrcal calibrate` (run by hand).
 
-    /work/venv/bin/python benchmarks/bench_fem.py            # all figures (about 3 minutes)
+    /work/venv/bin/python benchmarks/bench_fem.py            # all figures (about 1 minute)
     /work/venv/bin/python benchmarks/bench_fem.py --max-unknowns 3e5   # shorter scaling run
 
 Prints, each with its baseline measured in the same run:

@@ -31,7 +31,7 @@ import numpy as np
 
 TINY = 1e-300          # keeps 0/0 away where a term vanishes identically (a = 0 or k = 0)
 SERIES_SIGMA = 0.05    # below this plug distance sigma = 1 - rho, Psi is summed as a series:
-SERIES_TERMS = 8       # remainder ~1e-13 there; the direct form loses ~5 eps / sigma^4 ~ 2e-10 above
+SERIES_TERMS = 8       # remainder ~1e-13 there; the direct form loses ~5 eps/sigma^4 ~ 2e-10 above
 
 
 def _plug_series(terms):
@@ -59,8 +59,9 @@ def _plug_series(terms):
 PLUG_SERIES = _plug_series(SERIES_TERMS)
 
 
-def _psi_bingham(rho, sigma):
-    """Psi_B(rho) = I / (G Z^2) of the Bingham film; 1/3 (Newtonian) ... 1/2 (plug)."""
+def _psi_bingham(sigma):
+    """Psi_B = I / (G Z^2) of the Bingham film at sigma = 1 - rho: 1/3 (Newtonian) ... 1/2 (plug).
+    """
     near = np.minimum(sigma, SERIES_SIGMA)
     series = PLUG_SERIES[0]
     for coefficient in PLUG_SERIES[1:]:
@@ -76,7 +77,7 @@ def _psi_bingham(rho, sigma):
 
 def _psi(rho, sigma, nu):
     """Psi(rho) = I / (G Z^2) on the yielded branch; nu = 1/kappa (0: Bingham)."""
-    psi_b = _psi_bingham(rho, sigma)
+    psi_b = _psi_bingham(sigma)
     if nu == 0:
         return psi_b
     f_b = sigma * sigma * (3 - sigma) / 2
@@ -98,7 +99,7 @@ def _drop_ratio(rho, sigma, nu):
 
 
 def _trig_angle(w, root_w, v, shift):
-    """arcsin(w^1.5 / sqrt(1 - shift)) as atan2, with 1 - w = v exact and 1 - w^3 = v (1 + w + w^2)."""
+    """arcsin(w^1.5 / sqrt(1 - shift)) as atan2; 1 - w = v is exact, 1 - w^3 = v (1 + w + w^2)."""
     cosine2 = v * (1 + w * (1 + w))
     if shift:
         cosine2 = np.maximum(cosine2 - shift, 0.0)
@@ -197,18 +198,27 @@ def film_load(a, k, sign, half_length, drop_to_cavitation, nu):
     """
     drop, g, rho, yielded = centre_drop(a, k, half_length, nu)
     cavitated = (sign > 0) & (drop > drop_to_cavitation)
+    if not cavitated.any():
+        return -2 * sign * _moment(g, rho, yielded, half_length, nu)
     excess = np.where(cavitated, drop - drop_to_cavitation, 0.5 * drop + TINY)
     g_c = cavitation_gradient(a, k, excess, nu)
     rho_c = np.minimum(a / (g_c + TINY), 1.0)
     ratio_c = _drop_ratio(rho_c, 1.0 - rho_c, nu)
-    both = np.concatenate([rho, rho_c], axis=-1)
+    both = np.concatenate([rho, rho_c], axis=-1)          # one Psi evaluation for both
     psi_both = _psi(both, 1.0 - both, nu)
     psi, psi_c = psi_both[..., :rho.shape[-1]], psi_both[..., rho.shape[-1]:]
-    moment = g * half_length ** 2 * psi
+    moment = _moment(g, rho, yielded, half_length, nu, psi)
     moment_c = excess * excess * psi_c / (g_c * ratio_c * ratio_c + TINY)   # G_c Z_c^2 Psi
     if nu > 0:
-        moment = np.where(yielded, moment, g * half_length ** 2 / 3)
-        core = 2 * k * excess <= nu * a * a          # the cavitation edge lies in the unyielded core
+        core = 2 * k * excess <= nu * a * a      # the cavitation edge lies in the unyielded core
         z_core = np.sqrt(2 * excess * nu / (k + TINY))
         moment_c = np.where(core, 2 * excess * z_core / 3, moment_c)
     return 2 * (np.where(cavitated, moment_c, 0.0) - sign * moment)
+
+
+def _moment(g, rho, yielded, z, nu, psi=None):
+    """First moment I(Z) = G Z^2 Psi (yielded) or G Z^2 / 3 (unyielded core), Pa m."""
+    if psi is None:
+        psi = _psi(rho, 1.0 - rho, nu)
+    moment = g * z * z * psi
+    return moment if nu == 0 else np.where(yielded, moment, g * z * z / 3)

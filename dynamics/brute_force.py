@@ -12,7 +12,7 @@ import numpy as np
 
 
 def slit_gradient(h, tau_y, eta, hdot_abs, z, nu=0.0):
-    """|p'| (Pa/m): largest root of h^3 G^3 - 3 (lam h^2 tau_y + 4 eta |hdot| Z) G^2 + 4 lam tau_y^3.
+    """|p'| (Pa/m): largest root of h^3 G^3 - 3 (lam h^2 tau_y + 4 eta |hdot| Z) G^2 + 4 lam tau_y^3
 
     For the bilinear fluid (nu = 1 / kappa > 0) the film is a Newtonian fluid of viscosity
     kappa * eta while the wall stress G h / 2 stays below tau_y.

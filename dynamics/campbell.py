@@ -26,7 +26,7 @@ from dynamics.rotor import gyroscopic_matrix, mass_matrix, stiffness_matrix
 
 
 def state_matrix(rotor, omega):
-    """First-order matrix A(omega) of x' = A x for the undamped rotor on its cage springs, (8, 8)."""
+    """First-order matrix A(omega), x' = A x, of the undamped rotor on its cage springs, (8, 8)."""
     m_inv = np.linalg.inv(mass_matrix(rotor))
     zero, eye = np.zeros((4, 4)), np.eye(4)
     return np.block([[zero, eye],
@@ -123,12 +123,19 @@ def campbell(rotor, speeds):
                     _crossings(rotor, speeds, backward, -1))
 
 
-def locked_campbell(rotor, bearing_stiffness, speeds):
+def locked_campbell(rotor, bearing_stiffness, speeds=None, points=401):
     """The Campbell diagram with the dampers locked: the rotor on its rolling bearings alone.
 
     Parameters
     ----------
     bearing_stiffness : float or sequence of float
         Radial stiffness of each rolling-element bearing, N/m.
+    speeds : array-like, optional
+        Speeds, rad/s; default ``points`` speeds up to 1.5 times the highest natural frequency
+        at rest, which brackets every critical speed of the stiff rotor.
     """
-    return campbell(rotor.with_stiffness(bearing_stiffness), speeds)
+    locked = rotor.with_stiffness(bearing_stiffness)
+    if speeds is None:
+        forward, _ = whirl_frequencies(locked, 0.0)
+        speeds = np.linspace(0.0, 1.5 * forward.max(), points)
+    return campbell(locked, speeds)

@@ -8,8 +8,9 @@ The paper prints this as eq. (1) "for hdot > 0", whose physical root is p' = -G 
 "for hdot < 0", root p' = +G. On Z > 0 with hdot = dh/dt inside the equations, eq. (1) is right
 for hdot < 0 and eq. (2) for hdot > 0: the printed labels are swapped; they hold on the half Z < 0
 (where p' changes sign). Replacing hdot by the closing velocity -dh/dt everywhere does not
-repair them (the viscous term then enters with the wrong sign). tests/test_damper.py and tests/test_bingham.py
-check the choice (cubic residual, |p'| >= 2 tau_y / h, sign of p' against hdot, tau_y -> 0).
+repair them (the viscous term then enters with the wrong sign). tests/test_damper.py and
+tests/test_bingham.py check the choice: cubic residual, |p'| >= 2 tau_y / h, sign of p' against
+hdot, the limit tau_y -> 0.
 
 Zero squeeze velocity: a Bingham film at rest is a rigid plug that can carry any load up to its
 yield envelope; the force is set-valued there and its limit as |v| -> 0 depends on the direction of
@@ -72,8 +73,8 @@ class ShortMRDamper:
     viscosity: float
     k_tau: float
     law: InductionLaw
-    p_ambient: float = 0.0
-    p_cavitation: float = 0.0
+    p_ambient: float
+    p_cavitation: float
     model: str = "bingham"
     kappa: float = 1000.0
     nodes: int = 16
@@ -168,8 +169,8 @@ class ShortMRDamper:
         """Stiffness and damping of the film about a state, by central differences.
 
         K = -dF/d(y, z) (N/m) and C = -dF/d(vy, vz) (N s/m), 2 x 2 each; the steps are
-        ``step * clearance`` and ``step * max(|v|, clearance * 1 rad/s)``. At v = 0 the Bingham force
-        is not differentiable (see the module docstring): use the bilinear model there.
+        ``step * clearance`` and ``step * max(|v|, clearance * 1 rad/s)``. At v = 0 the Bingham
+        force is not differentiable (see the module docstring): use the bilinear model there.
         """
         dx = step * self.clearance
         dv = step * max(float(np.hypot(vy, vz)), self.clearance)

@@ -7,13 +7,20 @@ takes its defaults from here, so the example and ``mrcal simulate`` cannot drift
 
 What drives the findings (see :func:`findings` and tests/test_example.py):
 
-- the ratio of the film's yield force at the coil current to the imbalance force at the critical
-  speed, set by k_tau, the damper size (R L^2 / c) and m e_T omega_c^2: at 1 A the film yields and
-  the rotor resonates on its cage springs; at 2 A the film carries the imbalance force through the
-  critical speed, so the rotor barely moves but pushes the whole imbalance force into the housing;
-- the cage stiffness and mass, which place the forward critical speed inside the ramp;
-- the ramp duration: a slow enough passage keeps the peak within 10 % of the Campbell speed;
-- the speed window of the controlled current, which must cover the critical speed with margin.
+- The yield force of the films against the imbalance force at the critical speed,
+  m e_T omega_c^2 = 160 N. The yield force is set by k_tau, B(c, I)^2 from the law, and the film
+  size R L^2 / c. At 1 A (about a quarter of the 2 A value) the films yield from about 70 rad/s
+  and the rotor resonates on its cage springs. At 2 A they stick up to about 140 rad/s and then
+  damp the passage like dry friction: the hump is lower and later. The rate-independent yield
+  force also adds to the force into the housing at top speed, so the 2 A peak force (at
+  400 rad/s) exceeds the 1 A one (just past the critical speed).
+- The Newtonian film damping, eta R L^3 / c^3 against 2 m omega_c (a damping ratio of about
+  0.25). It bounds the 1 A resonance, so that its spring force stays below the 2 A force at top
+  speed. It is the reason for the 1 mm clearance.
+- The cage stiffness and the mass, which put the forward critical speed (198 rad/s) mid-ramp, at
+  half the top speed: the imbalance force at 400 rad/s is four times that at the critical speed.
+- The 2 A window of the controlled current (160-330 rad/s). It must last until the 1 A orbit
+  has come down to within 15 % of the 2 A peak.
 """
 
 import dataclasses
@@ -35,57 +42,65 @@ class Value:
 
 
 ROTOR = {
-    "mass": Value(30.0, "a shaft with two discs of a laboratory rig, 30 kg"),
-    "diametral_inertia": Value(0.6, "about a diameter through the centre of gravity, kg m^2: "
-                               "radius of gyration 0.14 m, like a 0.45 m long rotor with discs"),
-    "axial_inertia": Value(0.3, "polar, kg m^2: discs of about 0.2 m radius; half of J_D, so "
-                           "the forward conical critical lies above 400 rad/s"),
-    "eccentricity": Value(1.0e-4, "imbalance eccentricity 0.1 mm (m e_T = 3 g m: a rig "
-                          "imbalance mass, ISO G40 at 400 rad/s), large enough to load the film"),
-    "support_positions": Value((-0.20, 0.25), "B1 and B2 from the centre of gravity, m: the "
+    "mass": Value(20.0, "a shaft with two discs of a laboratory rig, 20 kg"),
+    "diametral_inertia": Value(0.4, "about a diameter through the centre of gravity: "
+                               "radius of gyration 0.14 m, a rotor about 0.45 m long"),
+    "axial_inertia": Value(0.2, "polar: discs of about 0.2 m radius; half of J_D, so "
+                           "the forward conical critical speed (453 rad/s) lies above the ramp"),
+    "eccentricity": Value(2.0e-4, "imbalance eccentricity 0.2 mm (m e_T = 4 g m, a test "
+                          "imbalance mass; ISO G80 at 400 rad/s), so the imbalance force at the "
+                          "critical speed (160 N) exceeds the 2 A yield force of the films"),
+    "support_positions": Value((-0.20, 0.25), "B1 and B2 from the centre of gravity: the "
                                "centre of gravity is off-centre so the modes couple"),
-    "cage_stiffness": Value((6.0e5, 6.0e5), "radial stiffness of each cage spring, N/m: puts "
-                            "the forward (cylindrical) critical speed near 200 rad/s, in the ramp"),
-    "bearing_stiffness": Value(5.0e7, "radial stiffness of each ball bearing with its housing, "
-                               "N/m (6206-size bearing ~1e8 N/m); used only for the "
+    "cage_stiffness": Value((4.0e5, 4.0e5), "radial stiffness of each cage spring: puts "
+                            "the forward critical speed at 198 rad/s, mid-ramp"),
+    "bearing_stiffness": Value(5.0e7, "radial stiffness of each ball bearing with its housing "
+                               "(a 6206-size bearing is ~1e8 N/m); used only for the "
                                "locked-damper bound of the Campbell diagram"),
 }
 
 DAMPER = {
-    "radius": Value(0.035, "inner ring radius R, m: the magnetic model's ring_radius"),
-    "length": Value(0.030, "film length L, m: the magnetic model's damper_length (L/2R = 0.43)"),
-    "clearance": Value(0.0025, "nominal film c, m: the paper's magnetic analysis (2.5 mm), so the "
-                       "calibrated law B(h) is used inside its swept range 0.25-4.75 mm",
-                       source="paper"),
-    "p_ambient": Value(1.0e5, "pressure at both film ends, Pa: atmospheric (absolute)"),
-    "p_cavitation": Value(3.0e3, "pressure in the cavitated film, Pa absolute: gas release in "
+    "radius": Value(0.035, "inner ring radius R: the magnetic model's ring_radius"),
+    "length": Value(0.030, "film length L: the magnetic model's damper_length (L/2R = 0.43)"),
+    "clearance": Value(0.0010, "radial clearance c: NOT the magnetic model's nominal 2.5 mm "
+                       "but inside its calibrated range 0.25-4.75 mm; the Newtonian film damping "
+                       "goes as 1/c^3, and at 2.5 mm it would be 16 times smaller (about "
+                       "60 N s/m), too little to bound the 1 A resonance"),
+    "p_ambient": Value(1.0e5, "pressure at both film ends: atmospheric (absolute)"),
+    "min_film": Value(1.0e-5, "thinnest film before the run stops as contact: 10 um, about "
+                      "the size of the largest carbonyl-iron particles of an MR fluid"),
+    "p_cavitation": Value(3.0e3, "pressure in the cavitated film (absolute): gas release in "
                           "an oil-based fluid"),
 }
 
 FLUID = {
-    "viscosity": Value(0.1, "plastic viscosity of the MR fluid, Pa s (MRF-132DG 0.11 Pa s at 40 C)"),
-    "k_tau": Value(8.0e3, "tau_y = k_tau B^2, Pa/T^2: a dilute MR fluid (tau_y = 2 kPa at "
-                   "0.5 T), ten times weaker than MRF-132DG, so the film's yield force at 1-2 A "
-                   "is of the order of the imbalance force at the critical speed"),
+    "viscosity": Value(0.33, "plastic viscosity of the MR fluid (MRF-140CG: 0.28 Pa s at "
+                       "40 C): with c = 1 mm, about 1000 N s/m per film, a damping ratio of 0.25"),
+    "k_tau": Value(150.0, "tau_y = k_tau B^2: a very weak MR fluid (tau_y = 0.15 kPa at "
+                   "1 T; commercial fluids are ~1e5 Pa/T^2). With the paper's law (B = 1 T per "
+                   "ampere at 1 mm, no saturation) a commercial fluid locks the films at 1 A far "
+                   "beyond this rig's imbalance forces; this value puts the 2 A yield force of "
+                   "both films (about 80 N) at half the imbalance force at the critical speed, "
+                   "the regime of the paper's findings"),
 }
 
 SPEED = {
-    "omega_start": Value(50.0, "speed before the ramp, rad/s", source="paper"),
-    "omega_end": Value(400.0, "speed after the ramp, rad/s", source="paper"),
-    "ramp_start": Value(0.3, "time at which the ramp starts, s: the 50 rad/s response settles"),
-    "ramp_duration": Value(3.0, "length of the sine ramp, s: slow enough for the peak to stay "
-                           "near the Campbell critical speed"),
-    "end_time": Value(3.6, "end of the simulation, s: 0.3 s at 400 rad/s after the ramp"),
+    "omega_start": Value(50.0, "speed before the ramp", source="paper"),
+    "omega_end": Value(400.0, "speed after the ramp", source="paper"),
+    "ramp_start": Value(0.3, "time at which the ramp starts: the 50 rad/s response settles"),
+    "ramp_duration": Value(3.0, "length of the sine ramp (peak acceleration 183 rad/s^2)"),
+    "end_time": Value(3.6, "end of the simulation: 0.3 s at 400 rad/s after the ramp"),
 }
 
 CURRENT = {
-    "low": Value(1.0, "current of the first case, A", source="paper"),
-    "high": Value(2.0, "current of the second case, A (the coil's maximum)", source="paper"),
-    "control_speeds": Value((0.0, 150.0, 160.0, 290.0, 300.0, 1000.0),
-                            "speeds of the controlled-current table, rad/s: 2 A from 160 to "
-                            "290 rad/s, a window around the forward critical speed"),
+    "low": Value(1.0, "current of the first case", source="paper"),
+    "high": Value(2.0, "current of the second case (the coil's maximum)", source="paper"),
+    "control_speeds": Value((0.0, 140.0, 160.0, 330.0, 370.0, 1000.0),
+                            "speeds of the controlled-current table: 2 A from 160 to "
+                            "330 rad/s, where the 1 A orbit exceeds its value at 400 rad/s; "
+                            "ramped over 20-40 rad/s so the switch excites no transient"),
     "control_currents": Value((1.0, 1.0, 2.0, 2.0, 1.0, 1.0),
-                              "currents of the controlled-current table, A (paper fig. 17: "
+                              "currents of the controlled-current table (paper fig. 17: "
                               "raised only while passing the critical speed)"),
 }
 
@@ -131,11 +146,14 @@ KAPPA = Value(1.0e3, "bilinear core viscosity ratio kappa: the unyielded film fl
               "(benchmarks/bench_rotor.py, tests/test_example.py)", source="choice")
 RTOL = Value(1.0e-5, "relative tolerance of the integrator; tenfold tighter changes peak "
              "amplitudes by < 2 % (tests/test_example.py)", source="choice")
-ATOL = Value(1.0e-8, "absolute tolerance on the journal displacements, m (0.01 um: 1e-4 of "
+ATOL = Value(1.0e-8, "absolute tolerance on the journal displacements (0.01 um: 1e-4 of "
              "the peak orbit)", source="choice")
-RECORD = Value(5.0e-4, "time between recorded samples, s: 31 samples per revolution at "
+RECORD = Value(5.0e-4, "time between recorded samples: 31 samples per revolution at "
                "400 rad/s", source="choice")
-MAX_STEP = Value(2.0e-3, "largest time step, s: an eighth of a revolution at 400 rad/s, so "
+MAX_RHS = Value(200_000, "budget of right-hand side evaluations per case (the example needs "
+                "about 7000): a run that crawls, as with the sticking pure Bingham film, stops "
+                "with an error after about two minutes instead", source="choice")
+MAX_STEP = Value(2.0e-3, "largest time step: an eighth of a revolution at 400 rad/s, so "
                  "the solver cannot stride over the film's changes", source="choice")
 
 
@@ -144,7 +162,9 @@ def damper_example(law=None, model="bilinear", kappa=None):
     from dynamics.damper import ShortMRDamper
     from dynamics.law import InductionLaw
 
-    return ShortMRDamper(**values(DAMPER), **values(FLUID),
+    fields = {f.name for f in dataclasses.fields(ShortMRDamper)}
+    geometry = {k: v for k, v in values(DAMPER).items() if k in fields}
+    return ShortMRDamper(**geometry, **values(FLUID),
                          law=InductionLaw.paper() if law is None else law, model=model,
                          kappa=KAPPA.value if kappa is None else kappa)
 
@@ -208,3 +228,64 @@ def away_from_window(columns, low_current, settle_time):
     for ts in switches:
         settled &= ~((t >= ts) & (t < ts + settle_time))
     return low & settled
+
+
+def findings(columns, speed, forward_critical, low_current, settle_time=0.1):
+    """The numbers behind the paper's four findings, from the three cases' output columns.
+
+    Parameters
+    ----------
+    columns : dict
+        ``{"1A": ..., "2A": ..., "controlled": ...}`` output columns of each case (SI).
+    speed : speed profile of the run
+    forward_critical : sequence of float
+        Forward critical speeds of the Campbell diagram, rad/s.
+    low_current : float
+        The controlled case's current away from the critical window, A.
+    settle_time : float
+        Time after a current switch left out of the comparison with the 1 A case, s: five
+        time constants 1 / (zeta omega_c) of the switch transient (zeta ~ 0.25, 200 rad/s).
+
+    Returns
+    -------
+    dict
+        ``resonance_speed_rad_per_s`` (90 degrees of lag in the 1 A case) and its relative
+        distance to the nearest forward critical speed; peak ratios 2 A / 1 A and controlled /
+        2 A; the largest relative difference of the transmitted force between the controlled
+        and the 1 A case away from the window (where the 1 A force exceeds 10 % of its peak).
+    """
+    low, high, controlled = columns["1A"], columns["2A"], columns["controlled"]
+    resonance = resonance_speed(low, speed)
+    critical = np.asarray(forward_critical, dtype=float)
+    nearest = critical[np.abs(critical - resonance).argmin()] if critical.size else np.nan
+    p_low, p_high, p_ctrl = peak(low), peak(high), peak(controlled)
+    away = away_from_window(controlled, low_current, settle_time)
+    f_low, f_ctrl = transmitted_force(low), transmitted_force(controlled)
+    away &= f_low > 0.1 * f_low.max()
+    difference = np.abs(f_ctrl[away] - f_low[away]) / f_low[away]
+    return {
+        "resonance_speed_rad_per_s": resonance,
+        "nearest_forward_critical_rad_per_s": float(nearest),
+        "resonance_vs_campbell": float(abs(resonance - nearest) / nearest),
+        "peak_amplitude_ratio_2A_to_1A": p_high["peak_amplitude_m"] / p_low["peak_amplitude_m"],
+        "peak_force_ratio_2A_to_1A": (p_high["peak_transmitted_force_N"]
+                                      / p_low["peak_transmitted_force_N"]),
+        "peak_amplitude_ratio_controlled_to_2A": (p_ctrl["peak_amplitude_m"]
+                                                  / p_high["peak_amplitude_m"]),
+        "force_difference_controlled_vs_1A_away": float(difference.max()) if away.any() else
+        float("nan"),
+        "samples_away_from_window": int(away.sum()),
+    }
+
+
+def findings_hold(numbers):
+    """Whether each of the paper's findings holds by the issue's criteria (see :func:`findings`)."""
+    return {
+        "forward_critical_passed_within_10_percent": numbers["resonance_vs_campbell"] < 0.10,
+        "2A_smaller_peak_amplitude": numbers["peak_amplitude_ratio_2A_to_1A"] < 1.0,
+        "2A_larger_peak_transmitted_force": numbers["peak_force_ratio_2A_to_1A"] > 1.0,
+        "controlled_peak_within_15_percent_of_2A":
+            abs(numbers["peak_amplitude_ratio_controlled_to_2A"] - 1.0) < 0.15,
+        "controlled_force_matches_1A_away_within_10_percent":
+            numbers["force_difference_controlled_vs_1A_away"] < 0.10,
+    }

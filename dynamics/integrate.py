@@ -43,6 +43,9 @@ class IntegratorSettings:
         Time between recorded samples, s.
     max_step : float
         Largest time step, s (inf: no limit).
+    max_rhs : int
+        Budget of right-hand side evaluations; beyond it the run stops with an error instead of
+        crawling (the pure Bingham film, which sticks, makes a stiff solver do that).
     """
 
     method: str = "Radau"
@@ -50,11 +53,13 @@ class IntegratorSettings:
     atol: float = 1e-9
     record_interval: float = 2.5e-4
     max_step: float = math.inf
+    max_rhs: int = 1_000_000
 
     def __post_init__(self):
         if self.method not in METHODS:
-            raise DynamicsError("method", f"must be one of {', '.join(METHODS)}, got {self.method!r}")
-        for name in ("rtol", "atol", "record_interval", "max_step"):
+            raise DynamicsError("method", f"must be one of {', '.join(METHODS)}, "
+                                          f"got {self.method!r}")
+        for name in ("rtol", "atol", "record_interval", "max_step", "max_rhs"):
             value = getattr(self, name)
             if not value > 0:
                 raise DynamicsError(name, f"must be positive, got {value!r}")
@@ -158,8 +163,13 @@ class Integration:
         message = self._solver.step()
         self._counts["n_steps"] += 1
         if self._solver.status == "failed":
-            raise DynamicsError("integrator", f"the {self.settings.method} solver failed at "
+            raise DynamicsError("method", f"the {self.settings.method} solver failed at "
                                 f"t = {t_old:.6g} s: {message}")
+        if self._solver.nfev > self.settings.max_rhs:
+            raise DynamicsError("max_rhs", f"more than {self.settings.max_rhs} right-hand side "
+                                f"evaluations by t = {t_old:.6g} s (step "
+                                f"{self._solver.step_size:.3g} s); a sticking (pure Bingham) "
+                                f"film does this: use the bilinear model, or raise the budget")
         self._record(t_old)
         check_film(self.system, self._solver.t, self._solver.y)
 
@@ -225,11 +235,16 @@ def outputs(system, result):
     return columns
 
 
-def _forces_per_sample(system, t, x, currents):
-    """Support forces at every sample, in one vectorised damper call (current per sample)."""
+def _forces_per_sample(system, t, x, currents, block=500):
+    """Support forces at every sample, in vectorised damper calls of ``block`` samples (the
+    damper's cost per state grows beyond about a thousand states at once)."""
     y, z, vy, vz = journal_motion(system.rotor, x)
     k = np.asarray(system.rotor.cage_stiffness)[:, None]
     current = np.broadcast_to(currents, y.shape)
-    dy, dz = damper_forces(system, y, z, vy, vz, current)
+    dy, dz = np.empty_like(y), np.empty_like(y)
+    for start in range(0, t.size, block):
+        part = slice(start, start + block)
+        dy[:, part], dz[:, part] = damper_forces(system, y[:, part], z[:, part], vy[:, part],
+                                                 vz[:, part], current[:, part])
     return {"y": y, "z": z, "spring_y": -k * y, "spring_z": -k * z,
             "damper_y": dy, "damper_z": dz}

@@ -35,6 +35,6 @@ class LinearDamper:
                 raise DynamicsError(name, f"must be >= 0, got {value!r}")
 
     def force(self, y, z, vy, vz, current=0.0):
-        """Damper force on the journal (N) at displacement (y, z) (m) and velocity (vy, vz) (m/s)."""
+        """Force on the journal (N) at displacement (y, z) (m) and velocity (vy, vz) (m/s)."""
         y, z, vy, vz = (np.asarray(a, dtype=float) for a in (y, z, vy, vz))
         return -self.damping * vy - self.stiffness * y, -self.damping * vz - self.stiffness * z

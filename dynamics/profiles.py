@@ -74,11 +74,11 @@ class ConstantSpeed:
 class SineRamp:
     """The paper's profile: omega_0, then a sine ramp to omega_1, then omega_1 (figure 11).
 
-    With tau = (t - t_start) / duration in [0, 1] and d = omega_1 - omega_0:
+    With T = ramp_duration, tau = (t - ramp_start) / T in [0, 1] and d = omega_1 - omega_0:
 
         omega   = omega_0 + d (1 - cos(pi tau)) / 2
-        epsilon = d pi / (2 duration) sin(pi tau)            (a half sine: zero at both ends)
-        phi_T   = phi_T0 + omega_0 t + d/2 ((t - t_start) - duration/pi sin(pi tau))
+        epsilon = d pi / (2 T) sin(pi tau)            (a half sine: zero at both ends)
+        phi_T   = phi_T0 + omega_0 t + d/2 (tau T - T/pi sin(pi tau))
 
     before the ramp omega = omega_0, after it omega = omega_1 and phi_T grows linearly from its
     value at the end of the ramp. The acceleration is continuous, so the imbalance load is too.
@@ -87,9 +87,9 @@ class SineRamp:
     ----------
     omega_start, omega_end : float
         Speeds before and after the ramp, rad/s.
-    t_start : float
+    ramp_start : float
         Time at which the ramp starts, s.
-    duration : float
+    ramp_duration : float
         Length of the ramp, s (> 0).
     phi_T0 : float
         Angle of the imbalance at t = 0, rad.
@@ -97,18 +97,19 @@ class SineRamp:
 
     omega_start: float
     omega_end: float
-    t_start: float
-    duration: float
+    ramp_start: float
+    ramp_duration: float
     phi_T0: float = 0.0
 
     def __post_init__(self):
-        if not self.duration > 0:
-            raise DynamicsError("ramp_duration", f"must be positive, got {self.duration!r}")
-        if not self.t_start >= 0:
-            raise DynamicsError("ramp_start", f"must be zero or positive, got {self.t_start!r}")
+        if not self.ramp_duration > 0:
+            raise DynamicsError("ramp_duration", f"must be positive, got {self.ramp_duration!r}")
+        if not self.ramp_start >= 0:
+            raise DynamicsError("ramp_start", f"must be >= 0 s, got {self.ramp_start!r}")
 
     def _tau(self, t):
-        return np.clip((np.asarray(t, dtype=float) - self.t_start) / self.duration, 0.0, 1.0)
+        tau = (np.asarray(t, dtype=float) - self.ramp_start) / self.ramp_duration
+        return np.clip(tau, 0.0, 1.0)
 
     def omega_at(self, t):
         """Angular speed at ``t`` (s), rad/s."""
@@ -120,22 +121,22 @@ class SineRamp:
         d = self.omega_end - self.omega_start
         tau = self._tau(t)
         inside = (tau > 0.0) & (tau < 1.0)
-        return np.where(inside, 0.5 * d * np.pi / self.duration * np.sin(np.pi * tau), 0.0)
+        return np.where(inside, 0.5 * d * np.pi / self.ramp_duration * np.sin(np.pi * tau), 0.0)
 
     def angle_at(self, t):
         """Imbalance angle phi_T at ``t`` (s), rad: the exact integral of omega."""
         t = np.asarray(t, dtype=float)
         d = self.omega_end - self.omega_start
         tau = self._tau(t)
-        elapsed = tau * self.duration  # time spent in the ramp so far
-        ramp = 0.5 * d * (elapsed - self.duration / np.pi * np.sin(np.pi * tau))
-        after = np.maximum(t - self.t_start - self.duration, 0.0)
+        elapsed = tau * self.ramp_duration  # time spent in the ramp so far
+        ramp = 0.5 * d * (elapsed - self.ramp_duration / np.pi * np.sin(np.pi * tau))
+        after = np.maximum(t - self.ramp_start - self.ramp_duration, 0.0)
         return self.phi_T0 + self.omega_start * t + ramp + d * after
 
     @property
     def end_time(self):
         """Time at which the ramp ends, s."""
-        return self.t_start + self.duration
+        return self.ramp_start + self.ramp_duration
 
 
 @dataclasses.dataclass(frozen=True)

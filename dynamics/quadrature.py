@@ -7,11 +7,20 @@ p_A - p_cav. Each arc of one sign of hdot is integrated over panels whose ends s
 on each panel a Gauss-Legendre rule in x is mapped by the smoothstep theta = x^2 (3 - 2 x), whose
 vanishing derivative at both panel ends turns sqrt- and power-type end behaviour into smooth
 integrands (sqrt(theta) ~ x), so each panel converges spectrally.
+
+The cavitation edges are not known in closed form (tau_y varies with h around the journal): they
+are the sign changes of the centre suction minus (p_A - p_cav) on uniform samples of the suction
+arc, by linear interpolation. The regularised (bilinear) load has a further layer of width
+~1/kappa at each zero of hdot, where the film starts to yield: located the same way, it gets a
+geometric ladder of panels.
 """
 
 import numpy as np
 
 PANELS = 3   # panels per arc: the suction arc needs up to two cavitation edges inside
+SQUEEZE_EDGES = np.pi + np.linspace(0.0, np.pi, PANELS + 1)[1:]
+ZEROS = np.array([0.0, np.pi, np.pi, 2 * np.pi])[:, None]    # the zero of hdot of each ladder
+SIDES = np.array([1.0, 1.0, -1.0, -1.0])[:, None]           # each ladder runs into its arc
 
 
 def smoothstep_rule(n):
@@ -40,8 +49,6 @@ def panel_rule(edges, rule):
     nodes = edges[:, :-1, None] + width * t
     return nodes.reshape(len(edges), -1), (width * wt).reshape(len(edges), -1)
 
-
-SQUEEZE_EDGES = np.pi + np.linspace(0.0, np.pi, PANELS + 1)[1:]
 
 
 def crossings(theta, f):
@@ -116,7 +123,7 @@ def yield_onset_edges(edges, theta, unyielded, graded, span=np.pi / 4):
         Panel ends over the circle (rad) from ``circle_edges``; the zeros of hdot are at 0, pi
         and 2 pi.
     theta : ndarray, shape (n,)
-        Sample angles over the whole circle, rad, ascending from 0 to 2 pi with pi among them.
+        Uniform sample angles over the whole circle, rad, from 0 to 2 pi (pi in the middle).
     unyielded : ndarray, shape (M, n)
         nu a - k L/2 at the samples, Pa/m: >= 0 where the film is unyielded up to its ends.
     graded : int
@@ -133,12 +140,7 @@ def yield_onset_edges(edges, theta, unyielded, graded, span=np.pi / 4):
     # onset distances, columns: suction start (0), squeeze start (pi), suction end, squeeze end
     onset = np.concatenate([lo, np.pi - hi]).reshape(4, m).T[..., None]   # no crossing: inf
     t1 = np.minimum(np.maximum(onset, 1e-14), span)
-    ladder = t1 * (span / t1) ** LADDER[graded]                           # (M, 4, graded + 1)
+    ladder = t1 * (span / t1) ** (np.arange(graded + 1) / graded)        # (M, 4, graded + 1)
     ladder[..., -1:] = np.minimum(np.maximum(onset, span), np.pi / 2)    # a wide unyielded zone
     positions = ZEROS + SIDES * ladder
     return np.sort(np.concatenate([edges, positions.reshape(m, -1)], axis=1), axis=1)
-
-
-ZEROS = np.array([0.0, np.pi, np.pi, 2 * np.pi])[:, None]    # the zero of hdot of each column
-SIDES = np.array([1.0, 1.0, -1.0, -1.0])[:, None]           # ladder runs into the arc
-LADDER = {n: np.arange(n + 1) / n for n in range(1, 9)}

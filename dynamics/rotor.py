@@ -96,7 +96,7 @@ def mass_matrix(rotor):
 
 
 def gyroscopic_matrix(rotor):
-    """G with G[2, 3] = J_A, G[3, 2] = -J_A (kg m^2): equations 17-18 read J_D phi'' + omega G phi'."""
+    """G, G[2, 3] = J_A, G[3, 2] = -J_A (kg m^2): equations 17-18 read J_D phi'' + omega G phi'."""
     g = np.zeros((4, 4))
     g[2, 3] = rotor.axial_inertia
     g[3, 2] = -rotor.axial_inertia
@@ -115,11 +115,6 @@ def stiffness_matrix(rotor):
 
 
 # --------------------------------------------------------------------------- kinematics
-
-
-def support_positions_matrix(rotor):
-    """Stack of the T_i, shape (n_supports, 2, 4)."""
-    return np.stack([support_map(x) for x in rotor.support_positions])
 
 
 def journal_motion(rotor, state):

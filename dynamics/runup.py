@@ -28,14 +28,21 @@ class RunUp:
         :mod:`dynamics.profiles`.
     current : callable
         ``current(t, omega) -> I`` in A.
+    min_film : float
+        Smallest film thickness, m, below which the run counts as contact and stops: the
+        squeeze-film force grows like 1/h^3 and never lets h reach 0, but a film thinner than
+        the MR particles (1-10 um) no longer is a fluid film. 0 stops only at h <= 0.
     """
 
     rotor: RigidRotor
     dampers: tuple
     speed: object
     current: object
+    min_film: float = 0.0
 
     def __post_init__(self):
+        if not self.min_film >= 0:
+            raise DynamicsError("min_film", f"must be >= 0 m, got {self.min_film!r}")
         dampers = tuple(self.dampers)
         if len(dampers) != self.rotor.n_supports:
             raise DynamicsError("dampers", f"needs one damper per support "
@@ -85,9 +92,8 @@ def rhs(system, t, state):
     f = support_forces(system, t, state)
     generalized = generalized_support_force(
         system.rotor, f["spring_y"] + f["damper_y"], f["spring_z"] + f["damper_z"])
-    omega, epsilon, angle = (float(system.speed.omega_at(t)), float(system.speed.epsilon_at(t)),
-                             float(system.speed.angle_at(t)))
-    imbalance = imbalance_force(system.rotor, omega, epsilon, angle)
+    omega, epsilon = f["omega"], float(system.speed.epsilon_at(t))
+    imbalance = imbalance_force(system.rotor, omega, epsilon, float(system.speed.angle_at(t)))
     if np.ndim(state) == 2:
         imbalance = imbalance[:, None]
     acc = acceleration(system.rotor, state, omega, epsilon, generalized + imbalance)
@@ -98,8 +104,9 @@ def jacobian(system, t, state, relative_step=1e-7):
     """Finite-difference d(rhs)/dx, shape (8, 8), from ONE vectorised right-hand side call.
 
     The kinematic rows (dq/dt = q') are exact; only the acceleration rows are differenced, with
-    a forward step of ``relative_step`` times the state scale (plus a floor of 1e-9 in SI) that
-    balances truncation and round-off for the smooth (regularised) damper forces.
+    a forward step of ``relative_step`` times max(|x_i|, a floor per component). On the example
+    the entries agree to ~1e-5 between steps 1e-8 and 1e-5: truncation and round-off are both
+    small for the smooth (regularised) damper force, and Newton iterations need no more.
     """
     state = np.asarray(state, dtype=float)
     step = relative_step * np.maximum(np.abs(state), _STATE_FLOOR)
@@ -115,8 +122,8 @@ def jacobian(system, t, state, relative_step=1e-7):
 _STATE_FLOOR = np.array([1e-6, 1e-6, 1e-5, 1e-5, 1e-4, 1e-4, 1e-3, 1e-3])
 
 
-def check_film(system, t, state, limit=1.0):
-    """Raise FilmContactError when any journal eccentricity reaches ``limit`` times its clearance.
+def check_film(system, t, state):
+    """Raise FilmContactError when the thinnest film at a support is below ``system.min_film``.
 
     Dampers without a ``clearance`` attribute (linear dampers) are never in contact.
     """
@@ -125,8 +132,9 @@ def check_film(system, t, state, limit=1.0):
         clearance = getattr(damper, "clearance", None)
         if clearance is None:
             continue
-        e = float(np.hypot(y[i], z[i]))
-        if e >= limit * clearance:
+        thinnest = clearance - float(np.hypot(y[i], z[i]))
+        if thinnest <= system.min_film:
             raise FilmContactError(
-                f"film contact at support B{i + 1} at t = {t:.6g} s: journal eccentricity "
-                f"{e * 1e3:.4g} mm >= {limit:.3g} x clearance {clearance * 1e3:.4g} mm")
+                f"film contact at support B{i + 1} at t = {t:.6g} s: thinnest film "
+                f"{thinnest * 1e6:.4g} um <= {system.min_film * 1e6:.4g} um "
+                f"(clearance {clearance * 1e3:.4g} mm)")

@@ -13,13 +13,14 @@ coils push their flux outward through the same film (opposite windings), which i
 spans the whole damper length between them and is averaged over its whole length.
 """
 
+import math
 from dataclasses import dataclass, replace
 
 from geometry import regions as R
 from geometry.errors import GeometryError, mm
 from geometry.rectangles import Rect, check_disjoint
 
-_LENGTHS = ("shaft_radius", "sleeve_radius", "bearing_radius", "ring_radius", "clearance",
+_POSITIVE = ("shaft_radius", "sleeve_radius", "bearing_radius", "ring_radius", "clearance",
             "damper_length", "bearing_length", "coil_width", "casing_thickness",
             "spring_width", "air_margin", "current_density_per_ampere", "wire_diameter")
 
@@ -82,7 +83,7 @@ class DamperSection:
     eccentricity: float = 0.0
 
     def __post_init__(self):
-        for name in _LENGTHS:
+        for name in _POSITIVE:
             value = getattr(self, name)
             if not value > 0.0:
                 raise GeometryError(name, f"must be positive, got {value!r}")
@@ -97,7 +98,7 @@ class DamperSection:
             raise GeometryError(
                 "bearing_length", f"{mm(self.bearing_length)} exceeds the inner ring length "
                 f"{mm(self.inner_ring_length)}")
-        fill = self.turns * 3.141592653589793 * self.wire_diameter ** 2 / 4 / self.coil_area
+        fill = self.turns * math.pi * self.wire_diameter ** 2 / 4 / self.coil_area
         if fill > _MAX_FILL:
             raise GeometryError(
                 "wire_diameter", f"{self.turns} turns of {mm(self.wire_diameter)} wire do not "
@@ -189,7 +190,7 @@ class DamperSection:
         rects = [band(film, -half_l, half_l, r, bore, "clearance", moving_r0=True),
                  band(R.OUTER_RING, -half_l, half_l, bore, top, "damper_length")]
         for sign, coil in zip((-1, +1), coils):
-            def span(a, b):
+            def span(a, b, sign=sign):
                 return sorted((sign * a, sign * b))
             rects += [
                 band(R.SEAL, *span(half_l, half_l + w_c), r, bore, "coil_width", moving_r0=True),

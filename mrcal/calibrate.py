@@ -1,8 +1,8 @@
 """``mrcal calibrate``: FEM sweep of the film thickness, B(h) table, fit of X1, X2, figures.
 
 Outputs in the folder: induction.csv, calibration.json (read by dynamics and `mrcal simulate`),
-fig8_induction_vs_film.png, fig9_fit.png, flux_concentric_1A.png, flux_eccentric_2A.png,
-flux_film_zoom_2A.png, field_concentric_1A.vtu, field_eccentric_2A.vtu.
+fit_residuals.csv, fig8_induction_vs_film.png, fig9_fit.png, flux_concentric_1A.png,
+flux_eccentric_2A.png, flux_film_zoom_2A.png, field_concentric_1A.vtu, field_eccentric_2A.vtu.
 """
 
 import logging
@@ -67,6 +67,16 @@ def fit_table(table):
     return {"linear": linear, "nonlinear": fit_nonlinear(h, i, b, start=linear)}
 
 
+def residual_table(table, fits):
+    """Per-point residuals of both fits, CSV columns with units."""
+    h, i, b = table["film_thickness_m"], table["current_A"], table["B_mean_abs_T"]
+    return {"film_thickness_m": h, "current_A": i, "film": table["film"], "B_fem_T": b,
+            "B_fit_nonlinear_T": fits["nonlinear"].induction(h, i),
+            "residual_nonlinear_T": fits["nonlinear"].residuals,
+            "I_over_B_fem_A_per_T": i / b,
+            "residual_linear_A_per_T": fits["linear"].residuals}
+
+
 def execute(study, out, args):
     start = time.perf_counter()
     quick = bool(getattr(args, "quick", False))
@@ -75,6 +85,7 @@ def execute(study, out, args):
     table = induction_table(results, sweep)
     write_csv(out / "induction.csv", table)
     fits = fit_table(table)
+    write_csv(out / "fit_residuals.csv", residual_table(table, fits))
     record = calibration_record(study, table, fits, results, quick)
     write_exports(out, results)
     if study.si("outputs")["figures"]:
@@ -85,7 +96,7 @@ def execute(study, out, args):
              record["X1"], record["X2_per_mm"], record["mesh"]["elements"],
              record["timings_s"]["total"])
     return {"X1_A_per_T": record["X1"], "X2_A_per_T_m": record["X2"],
-            "X2_A_per_T_mm": record["X2_per_mm"], "r2": fits["nonlinear"].r2,
+            "X2_A_per_T_mm": record["X2_per_mm"], "R2": fits["nonlinear"].r2,
             "elements": record["mesh"]["elements"], "calibration": str(out / "calibration.json")}
 
 

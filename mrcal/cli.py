@@ -75,6 +75,8 @@ def build_parser():
 def _configure_logging(args):
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     logging.basicConfig(level=level, format="mrcal: %(message)s", stream=sys.stderr, force=True)
+    # scikit-fem logs every assembly at INFO: noise for a user unless debugging
+    logging.getLogger("skfem").setLevel(logging.DEBUG if args.verbose else logging.WARNING)
     progress.set_enabled(not args.quiet and sys.stdout.isatty())
 
 

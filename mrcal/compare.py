@@ -27,24 +27,27 @@ def add_arguments(parser):
                         help="when no --calibration is given, calibrate on the coarse mesh")
 
 
+class CalibrationFileError(ValueError):
+    """A calibration.json that cannot be read; ``field`` names the option."""
+
+    field = "calibration"
+
+    def __init__(self, message):
+        super().__init__(f"--calibration: {message}")
+
+
 def load_calibration(path):
     """X1 (A/T), X2 (A/(T m)) and the fit records of a calibration.json."""
     try:
         record = json.loads(Path(path).read_text())
     except FileNotFoundError:
-        raise _CalibrationError(f"file not found: {path}") from None
+        raise CalibrationFileError(f"file not found: {path}") from None
     except ValueError as error:
-        raise _CalibrationError(f"not JSON: {path}: {error}") from None
-    if not all(isinstance(record.get(k), (int, float)) for k in ("X1", "X2")):
-        raise _CalibrationError(f"{path} has no numeric top-level X1 and X2")
+        raise CalibrationFileError(f"not JSON: {path}: {error}") from None
+    if not (isinstance(record, dict)
+            and all(isinstance(record.get(k), (int, float)) for k in ("X1", "X2"))):
+        raise CalibrationFileError(f"{path} has no numeric top-level X1 and X2")
     return record
-
-
-class _CalibrationError(ValueError):
-    field = "calibration"
-
-    def __init__(self, message):
-        super().__init__(f"--calibration: {message}")
 
 
 def relative(value, reference):
@@ -65,7 +68,7 @@ def comparison_rows(record):
         rows = [("X1", "A/T", record["X1"], PAPER_X1),
                 ("X2", "A/(T mm)", record["X2"] * 1e-3, PAPER_X2 * 1e-3)]
     h_nominal = 2.5e-3
-    rows.append(("B at 1 A, h = 2.5 mm", "T", 1.0 / (record["X1"] + record["X2"] * h_nominal),
+    rows.append(("B at 1 A, h = 2.5 mm (each law)", "T", 1.0 / (record["X1"] + record["X2"] * h_nominal),
                  1.0 / (PAPER_X1 + PAPER_X2 * h_nominal)))
     return [(q, u, v, p, relative(v, p)) for q, u, v, p in rows]
 
@@ -106,7 +109,6 @@ def execute(study, out, args):
                  for q, u, v, p, r in rows]})
     if not getattr(args, "quiet", False):
         print(text)
-    primary = {q: r for q, _, _, _, r in rows}
     return {"X1_relative_difference": relative(record["X1"], PAPER_X1),
             "X2_relative_difference": relative(record["X2"], PAPER_X2),
-            "within_target": all(abs(r) <= TARGET for r in primary.values())}
+            "within_target": all(abs(row[-1]) <= TARGET for row in rows)}

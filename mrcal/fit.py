@@ -47,10 +47,11 @@ class LawFit:
         return np.asarray(current) / (self.X1 + self.X2 * np.asarray(film_thickness))
 
     def as_dict(self):
-        """JSON-ready summary with units in the key names."""
+        """JSON-ready summary with units in the key names; intervals as [low, high]."""
         return {"method": self.method, "X1_A_per_T": self.X1, "X2_A_per_T_m": self.X2,
-                "X1_ci95_A_per_T": self.ci95[0], "X2_ci95_A_per_T_m": self.ci95[1],
-                "r2": self.r2, "rms_residual": float(np.sqrt(np.mean(self.residuals ** 2))),
+                "X1_ci95_A_per_T": [self.X1 - self.ci95[0], self.X1 + self.ci95[0]],
+                "X2_ci95_A_per_T_m": [self.X2 - self.ci95[1], self.X2 + self.ci95[1]],
+                "R2": self.r2, "rms_residual": float(np.sqrt(np.mean(self.residuals ** 2))),
                 "max_abs_residual": float(np.max(np.abs(self.residuals))),
                 "residual_unit": "A/T" if self.method.startswith("linear") else "T",
                 "n_points": int(self.residuals.size)}

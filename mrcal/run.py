@@ -36,7 +36,7 @@ STAGES = (
     Stage("mesh", ("geometry", "materials", "mesh", "outputs")),
     Stage("calibrate", ("geometry", "materials", "mesh", "sweep", "outputs"), ("mesh",)),
     Stage("compare", (), ("calibrate",)),
-    Stage("campbell", ("rotor", "damper", "speed", "outputs")),
+    Stage("campbell", ("rotor", "speed", "outputs")),
     Stage("simulate",
           ("damper", "fluid", "rotor", "speed", "current", "integrator", "outputs"),
           ("calibrate", "campbell")),
@@ -123,8 +123,7 @@ def run_stages(study, out, args):
         log.info("[%d/%d] %s: %s in %.1f s", number, len(STAGES), stage.name, record["status"],
                  record["wall_time_s"])
         if record["status"] != "done":
-            log.error("stage %s failed: %s", stage.name, record["error"])
-            break
+            break  # the command line reports the error once
     return records
 
 
@@ -135,7 +134,12 @@ def execute(study, out, args):
     report = write_report(study, out, records, quick=args.quick)
     log.info("report: %s", report)
     failed = [name for name, r in records.items() if r["status"] != "done"]
-    summary = {"stages": {n: r["status"] for n, r in records.items()}, "report": str(report)}
+    summary = {"stages": {n: {k: r.get(k) for k in ("status", "reused", "wall_time_s", "error",
+                                                     "inputs_hash")}
+                          for n, r in records.items()},
+               "not_run": [s.name for s in STAGES if s.name not in records],
+               "report": str(report)}
+    write_json(out / "run.json", summary)
     if failed:
         summary.update(exit_status=1, error=f"stage {failed[0]} failed: {records[failed[0]]['error']}")
     return summary

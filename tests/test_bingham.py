@@ -82,7 +82,7 @@ def test_plug_series_joins_the_direct_form():
         phi0 = (2 * r ** 6 - 18 * r ** 4 + 21 * r ** 3 - 9 * r + 4) / 12 + r ** 3 * np.log(r) / 2
         assert below == pytest.approx(4 * phi0 / (sigma ** 4 * (3 - sigma) ** 2), rel=1e-9)
     assert bingham.PLUG_SERIES[-1] == 0.5                # I = a Z^2 / 2 in a rigid plug
-    assert float(bingham._psi_bingham(np.array(0.0), np.array(1.0))) == pytest.approx(1 / 3)
+    assert float(bingham._psi_bingham(np.array(1.0))) == pytest.approx(1 / 3)
 
 
 def test_zero_velocity_and_zero_yield_give_no_nan():

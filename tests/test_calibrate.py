@@ -5,22 +5,12 @@ import json
 import numpy as np
 import pytest
 
-from mrcal import cli
+from mrcal.cli import main
 from mrcal.fit import PAPER_X1, PAPER_X2
 from mrcal.output import read_csv
 
-MINE = ("mesh", "calibrate", "compare")  # the subcommands under test here
-
-
 @pytest.fixture(scope="module")
-def main():
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(cli, "SUBCOMMANDS", MINE)
-        yield cli.main
-
-
-@pytest.fixture(scope="module")
-def calibrated(main, tmp_path_factory):
+def calibrated(tmp_path_factory):
     out = tmp_path_factory.mktemp("calibrate")
     assert main(["calibrate", "--quick", "--quiet", "--out", str(out)]) == 0
     return out
@@ -31,7 +21,7 @@ def is_png(path):
 
 
 def test_calibrate_writes_the_promised_files(calibrated):
-    for name in ("induction.csv", "calibration.json", "config.toml", "version.json",
+    for name in ("induction.csv", "fit_residuals.csv", "calibration.json", "config.toml", "version.json",
                  "field_concentric_1A.vtu", "field_eccentric_2A.vtu"):
         assert (calibrated / name).stat().st_size > 0, name
     for name in ("fig8_induction_vs_film", "fig9_fit", "flux_concentric_1A", "flux_eccentric_2A",
@@ -46,7 +36,9 @@ def test_calibration_json_is_in_si_and_near_the_paper(calibrated):
     # even the coarse mesh stays inside the 20 % target band of the default geometry
     assert abs(record["X1"] / PAPER_X1 - 1) < 0.2
     assert abs(record["X2"] / PAPER_X2 - 1) < 0.2
-    assert record["fit"]["nonlinear"]["r2"] > 0.999
+    assert record["fit"]["nonlinear"]["R2"] > 0.999
+    low, high = record["fit"]["linear"]["X2_ci95_A_per_T_m"]
+    assert low < record["fit"]["linear"]["X2_A_per_T_m"] < high
     assert {"elements", "nodes", "dofs"} <= set(record["mesh"])
     assert len(record["config_hash"]) == 16
 
@@ -66,7 +58,14 @@ def test_induction_table_has_one_row_per_film_and_current(calibrated):
         assert np.ptp(ratio[rows]) < 1e-9 * ratio[rows].max()  # B proportional to I
 
 
-def test_mesh_subcommand_writes_tagged_mesh_and_figure(main, tmp_path):
+def test_residuals_are_data_minus_fitted_law(calibrated):
+    table = read_csv(calibrated / "fit_residuals.csv")
+    assert np.allclose(table["B_fem_T"] - table["B_fit_nonlinear_T"],
+                       table["residual_nonlinear_T"], rtol=0, atol=1e-11)
+    assert np.max(np.abs(table["residual_nonlinear_T"])) < 0.02 * table["B_fem_T"].max()
+
+
+def test_mesh_subcommand_writes_tagged_mesh_and_figure(tmp_path):
     assert main(["mesh", "--quick", "--quiet", "--eccentricity-mm", "2.25",
                  "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "mesh.json").read_text())
@@ -82,12 +81,12 @@ def test_mesh_subcommand_writes_tagged_mesh_and_figure(main, tmp_path):
     (["--set", "sweep.currents_A=[1, 3]"], "sweep.currents_A"),
     (["--set", "mesh.film_layers=2"], "mesh.film_layers"),
 ])
-def test_invalid_input_is_refused_naming_the_key(main, tmp_path, capsys, argv, key):
+def test_invalid_input_is_refused_naming_the_key(tmp_path, capsys, argv, key):
     assert main(["calibrate", "--quick", "--out", str(tmp_path), *argv]) == 2
     assert key in capsys.readouterr().err
     assert not (tmp_path / "calibration.json").exists()
 
 
-def test_eccentricity_at_the_clearance_is_refused(main, tmp_path, capsys):
+def test_eccentricity_at_the_clearance_is_refused(tmp_path, capsys):
     assert main(["mesh", "--quick", "--eccentricity-mm", "2.5", "--out", str(tmp_path)]) == 2
     assert "eccentricity" in capsys.readouterr().err

@@ -49,14 +49,14 @@ def test_config_show_prints_the_complete_defaults(capsys):
 def test_layering_defaults_file_then_set(tmp_path, capsys):
     study = tmp_path / "study.toml"
     assert main(["config", "write", str(study)]) == 0
-    text = study.read_text().replace("clearance_mm = 2.5", "clearance_mm = 2.0")
+    text = study.read_text().replace("clearance_mm = 2.5", "clearance_mm = 3.0")
     text = text.replace("turns = 240", "turns = 300")
     study.write_text(text)
     status, out, _ = run(["config", "show", "--config", str(study),
-                          "--set", "geometry.clearance_um=1800"], capsys)
+                          "--set", "geometry.clearance_um=2600"], capsys)
     assert status == 0
     resolved = tomllib.loads(out)["geometry"]
-    assert resolved["clearance_mm"] == pytest.approx(1.8)  # --set wins over the file
+    assert resolved["clearance_mm"] == pytest.approx(2.6)  # --set wins over the file
     assert resolved["turns"] == 300  # the file wins over the default
     assert resolved["shaft_radius_mm"] == 15.0  # untouched default
 

@@ -4,15 +4,9 @@ import json
 
 import pytest
 
-from mrcal import cli
+from mrcal.cli import main
 from mrcal.compare import comparison_rows, load_calibration
 from mrcal.fit import PAPER_X1, PAPER_X2
-
-
-@pytest.fixture
-def main(monkeypatch):
-    monkeypatch.setattr(cli, "SUBCOMMANDS", ("mesh", "calibrate", "compare"))
-    return cli.main
 
 
 def write_record(path, x1, x2):
@@ -31,7 +25,7 @@ def test_relative_differences_and_per_mm_units():
     assert rows["X2"][0] == "A/(T mm)" and rows["X2"][1] == pytest.approx(0.7)
 
 
-def test_compare_reads_a_calibration_file(main, tmp_path, capsys):
+def test_compare_reads_a_calibration_file(tmp_path, capsys):
     source = write_record(tmp_path / "calibration.json", 0.3, 700.0)
     assert main(["compare", "--calibration", str(source), "--out", str(tmp_path / "c")]) == 0
     text = (tmp_path / "c" / "compare.md").read_text()
@@ -39,14 +33,14 @@ def test_compare_reads_a_calibration_file(main, tmp_path, capsys):
     assert "per millimetre" in capsys.readouterr().out
 
 
-def test_compare_without_a_file_calibrates_first(main, tmp_path):
+def test_compare_without_a_file_calibrates_first(tmp_path):
     assert main(["compare", "--quick", "--quiet", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "calibrate" / "calibration.json").exists()
     result = json.loads((tmp_path / "compare.json").read_text())
     assert result["rows"][0]["quantity"].startswith("X1")
 
 
-def test_missing_or_malformed_calibration_is_an_input_error(main, tmp_path, capsys):
+def test_missing_or_malformed_calibration_is_an_input_error(tmp_path, capsys):
     assert main(["compare", "--calibration", str(tmp_path / "none.json"),
                  "--out", str(tmp_path)]) == 2
     assert "--calibration" in capsys.readouterr().err

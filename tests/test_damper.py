@@ -180,3 +180,18 @@ def test_bad_parameters_raise_naming_the_field(field, value):
     with pytest.raises(DynamicsError) as error:
         damper(**{field: value})
     assert error.value.field == field
+
+
+def test_pressure_field_integrates_to_the_film_load():
+    d = damper()
+    state = (1e-3, 0.5e-3, 0.02, -0.05, 1.0)
+    phi = np.linspace(0, 2 * np.pi, 25)
+    z = np.linspace(-L / 2, L / 2, 4001)
+    p = d.pressure(phi, z, *state)
+    assert np.all(p >= d.p_cavitation) and np.any(p == d.p_cavitation)    # cavitated somewhere
+    y, zz, vy, vz, current = (np.atleast_1d(x) for x in state)
+    a, k, sign, _, _ = d._local(phi[None, :], y, zz, vy, vz, current)
+    load = bingham.film_load(a, k, sign, L / 2, d.p_ambient - d.p_cavitation, d.nu)[0]
+    # trapezoid over a kinked (cavitation) and sqrt-started profile: O(dz^1.5), measured < 1e-6
+    np.testing.assert_allclose(np.trapezoid(p - d.p_ambient, z, axis=1), load, rtol=1e-5,
+                               atol=1e-5 * np.abs(load).max())

@@ -2,13 +2,16 @@
 
 import dataclasses
 
+import meshio
 import numpy as np
 import pytest
-from skfem import LinearForm
+from skfem import LinearForm, condense
 
-from fem import Materials, film_means, flux_density, solve_section
-from fem.linear_solver import default_spsolve
+from fem import Materials, current_density, film_means, flux_density, reluctivity, solve_section
+from fem.export import write_field_vtu
+from fem.linear_solver import default_spsolve, factorized_solve
 from fem.magnetostatic import assemble, p2_basis, solve_insulated
+from fem.ordering import nested_dissection
 from geometry import MeshSpacing, Rect, mesh_rectangles, mesh_section, section_example
 from geometry import regions as R
 
@@ -40,7 +43,6 @@ def test_superposition_of_the_two_coils():
     s = section_example(EXTREME)
     mesh = mesh_section(s)
     basis = p2_basis(mesh)
-    from fem.materials import current_density, reluctivity
     nu = reluctivity(mesh.tags, Materials())
     left = {R.COIL_LEFT_TOP: 1, R.COIL_LEFT_BOTTOM: -1}
     right = {R.COIL_RIGHT_TOP: -1, R.COIL_RIGHT_BOTTOM: 1}
@@ -67,13 +69,6 @@ def test_mean_normal_component_is_nearly_the_mean_magnitude(reference):
     for means in reference.values():
         for b_abs, b_normal in means.values():
             assert 0.995 * b_abs < b_normal <= b_abs
-
-
-def test_refined_mesh_changes_the_film_induction_by_less_than_half_a_percent(reference):
-    for e, means in reference.items():
-        fine = film_induction(section_example(e), MeshSpacing(resolution=2.0))
-        for tag in means:
-            assert abs(fine[tag][0] / means[tag][0] - 1) < 5e-3
 
 
 def test_doubling_the_air_box_changes_the_film_induction_by_less_than_half_a_percent(reference):
@@ -120,12 +115,8 @@ def test_induction_error_falls_at_the_p2_rate():
 
 
 def test_nested_dissection_is_a_permutation_and_solves_like_minimum_degree():
-    from fem.linear_solver import factorized_solve
-    from fem.ordering import nested_dissection
-    from skfem import condense
     mesh = mesh_section(section_example(EXTREME), MeshSpacing(resolution=0.5))
     basis = p2_basis(mesh)
-    from fem.materials import current_density, reluctivity
     K, f = assemble(basis, reluctivity(mesh.tags, Materials()), current_density(mesh.tags, 1.76e6))
     K_ii, f_i, _, interior = condense(K, f, D=basis.get_dofs())
     perm = nested_dissection(basis.doflocs, interior)
@@ -135,14 +126,11 @@ def test_nested_dissection_is_a_permutation_and_solves_like_minimum_degree():
 
 
 def test_nested_dissection_declines_points_off_a_lattice():
-    from fem.ordering import nested_dissection
     points = np.array([[0.0, 1.0, 0.5], [0.0, 0.0, 0.7]])
     assert nested_dissection(points, np.arange(3)) is None
 
 
 def test_field_export_carries_potential_and_induction(tmp_path):
-    import meshio
-    from fem.export import write_field_vtu
     s = section_example()
     mesh = mesh_section(s, MeshSpacing(resolution=0.4))
     solution = solve_section(mesh, Materials(), s.current_density_per_ampere)
@@ -151,13 +139,15 @@ def test_field_export_carries_potential_and_induction(tmp_path):
     b = read.cell_data["B_abs_T"][0]
     films = np.isin(mesh.tags, [R.FILM_TOP, R.FILM_BOTTOM])
     means = film_means(solution.basis, solution.scaled(2.0), solution.tags)
-    assert b[films].mean() == pytest.approx(means[R.FILM_TOP][0], rel=0.05)  # equal-size cells
+    # the film cells all have one size, so their plain mean is the area mean
+    assert b[films].mean() == pytest.approx(means[R.FILM_TOP][0], rel=1e-9)
 
 
-@pytest.mark.slow
-def test_twice_refined_mesh_and_observed_rate_on_the_damper(reference):
-    # resolutions 1, 2, 4 (h, h/2, h/4; ~250 000 triangles at 4): changes below 0.5 %, and the
-    # observed order of the film mean (Richardson, three meshes) is positive and finite
+def test_refined_meshes_change_the_film_induction_by_less_than_half_a_percent(reference):
+    # resolutions 1, 2, 4 (h, h/2, h/4; ~250 000 triangles at 4, about 15 s): changes below
+    # 0.5 %, and the observed order of the film mean (Richardson, three meshes) is positive and
+    # finite; it is below the P2 rate of the smooth case because of the steel corners at the
+    # film ends (re-entrant corners with a 2000:5 contrast)
     for e, means in reference.items():
         values = [means] + [film_induction(section_example(e), MeshSpacing(resolution=r))
                             for r in (2.0, 4.0)]

@@ -1,4 +1,4 @@
-"""Induction law B = I / (X1 + X2 h): formula, the paper's constants, calibration.json, bad input."""
+"""Induction law B = I / (X1 + X2 h): formula, paper constants, calibration.json, bad input."""
 
 import json
 

@@ -10,7 +10,7 @@ from dynamics.profiles import (ConstantCurrent, ConstantSpeed, CurrentVsSpeed, C
 
 PROFILES = [
     ConstantSpeed(120.0, phi_T0=0.3),
-    SineRamp(50.0, 400.0, t_start=0.2, duration=1.5, phi_T0=0.1),
+    SineRamp(50.0, 400.0, ramp_start=0.2, ramp_duration=1.5, phi_T0=0.1),
     SpeedTable((0.1, 0.5, 1.0, 1.2), (30.0, 200.0, 200.0, 50.0), phi_T0=-0.2),
 ]
 
@@ -32,12 +32,13 @@ def test_epsilon_is_the_derivative_of_omega(profile):
     # central difference error ~ dt^2 * (third derivative) ~ 1e-8; where epsilon has a kink (the
     # ramp ends) it is dt * |jump of d(epsilon)/dt| / 4 ~ 2e-4 rad/s^2; table rows are skipped
     kinks = np.asarray(getattr(profile, "times", ()))
-    smooth = np.all(np.abs(t[:, None] - kinks[None, :]) > 2 * dt, axis=1) if kinks.size else slice(None)
+    smooth = (np.all(np.abs(t[:, None] - kinks[None, :]) > 2 * dt, axis=1) if kinks.size
+              else slice(None))
     np.testing.assert_allclose(profile.epsilon_at(t)[smooth], numeric[smooth], atol=1e-3)
 
 
 def test_sine_ramp_end_points_and_formula():
-    ramp = SineRamp(50.0, 400.0, t_start=1.0, duration=2.0)
+    ramp = SineRamp(50.0, 400.0, ramp_start=1.0, ramp_duration=2.0)
     assert ramp.omega_at(0.5) == pytest.approx(50.0)
     assert ramp.omega_at(2.0) == pytest.approx(225.0)          # half way: the mean speed
     assert ramp.omega_at(5.0) == pytest.approx(400.0)

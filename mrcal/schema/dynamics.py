@@ -25,6 +25,7 @@ SECTIONS = {
         "radius": _from(_D, "radius", "mm", "positive"),
         "length": _from(_D, "length", "mm", "positive"),
         "clearance": _from(_D, "clearance", "mm", "positive"),
+        "min_film": _from(_D, "min_film", "um", "nonnegative"),
         "p_ambient": _from(_D, "p_ambient", "kPa", "nonnegative"),
         "p_cavitation": _from(_D, "p_cavitation", "kPa", "nonnegative"),
         "model": Param("bilinear", None, "fluid model of the run-up: 'bilinear' (regularised "
@@ -99,6 +100,8 @@ SECTIONS = {
                                  example.RECORD.reason, source="choice", check="positive"),
         "max_step": Param(from_si(example.MAX_STEP.value, "ms"), "ms", example.MAX_STEP.reason,
                           source="choice", check="positive"),
+        "max_rhs": Param(example.MAX_RHS.value, None, example.MAX_RHS.reason, source="choice",
+                         check="positive"),
     },
 }
 

@@ -2,7 +2,9 @@
 
 The paper (Zapomel & Ferfecki 2009, section 4) gives the coil data, the permeabilities, the nominal
 film and the swept range; every other dimension of the damper of Forte et al. is reconstructed
-here as an assumption. The reconstruction was chosen as follows (see DESIGN.md):
+here as an assumption: their drawing and dimensions are not available to the project, so the
+sizes are plausible round values for a rig damper of that kind, not measurements. The
+reconstruction was chosen as follows (see DESIGN.md):
   * layout: each coil's flux crosses the film once and returns through the cage spring, which is
     what the paper's X2 = 1 / (mu0 * 5 * 240) implies;
   * radial stack (shaft, sleeve, bearing, inner ring) of a small test-rig damper, round millimetres;
@@ -14,28 +16,28 @@ here as an assumption. The reconstruction was chosen as follows (see DESIGN.md):
 from mrcal.config import Param
 
 _GEOMETRY = {
-    "shaft_radius": Param(15.0, "mm", "radius of the steel shaft (assumed test-rig size)",
+    "shaft_radius": Param(15.0, "mm", "radius of the steel shaft (a test-rig size)",
                           check="positive"),
     "sleeve_radius": Param(20.0, "mm", "outer radius of the aluminium sleeve on the shaft "
-                           "(assumed: 5 mm wall)", check="positive"),
+                           "(5 mm wall)", check="positive"),
     "bearing_radius": Param(30.0, "mm", "outer radius of the ball bearing, modelled as a solid "
-                            "steel ring (assumed: 10 mm section of a 6206-size bearing)",
+                            "steel ring (10 mm section of a 6206-size bearing)",
                             check="positive"),
     "ring_radius": Param(35.0, "mm", "outer radius R of the inner ring = film inner radius "
-                         "(assumed: 5 mm ring wall)", check="positive"),
+                         "(5 mm ring wall)", check="positive"),
     "clearance": Param(2.5, "mm", "nominal film thickness c (paper: films (2.5-2.5) mm "
                        "concentric, 0.25-4.75 mm eccentric)", source="paper", check="positive"),
     "damper_length": Param(30.0, "mm", "axial length L of the film and of the outer ring "
-                           "(assumed; short damper L/2R = 0.43)", check="positive"),
-    "bearing_length": Param(30.0, "mm", "axial length of the bearing and sleeve (assumed equal "
+                           "(short damper L/2R = 0.43)", check="positive"),
+    "bearing_length": Param(30.0, "mm", "axial length of the bearing and sleeve (taken equal "
                             "to the damper length)", check="positive"),
     "coil_width": Param(8.0, "mm", "axial width of each coil; its radial height follows from "
-                        "the coil area turns / current density (assumed)", check="positive"),
+                        "the coil area turns / current density", check="positive"),
     "casing_thickness": Param(5.0, "mm", "thickness of the steel casing plate over the coils "
-                              "(assumed)", check="positive"),
+                              "(the outer ring then spans coil height + plate)", check="positive"),
     "spring_width": Param(3.0, "mm", "axial width of the flexible cage-spring web and of the "
                           "casing end wall it joins: the narrowest steel path, it sets X1; chosen "
-                          "from a 2/3/4 mm scan as the value nearest the paper's X1 (assumed)",
+                          "from a 2/3/4 mm scan as the value nearest the paper's X1",
                           check="positive"),
     "turns": Param(240, None, "turns per coil", source="paper", check="positive"),
     "wire_diameter": Param(0.63, "mm", "copper wire diameter (checked against the coil area)",
@@ -46,7 +48,7 @@ _GEOMETRY = {
     "max_current": Param(2.0, "A", "maximum coil current", source="paper", check="positive"),
     "air_margin": Param(60.0, "mm", "air between the damper and the far boundary (A_z = 0) on "
                         "every side; doubling it changes the film induction by < 0.5 % "
-                        "(tests/test_fem_boundary.py)", source="choice", check="positive"),
+                        "(tests/test_fem.py)", source="choice", check="positive"),
 }
 
 _MATERIALS = {

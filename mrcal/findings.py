@@ -1,0 +1,158 @@
+"""The findings paragraph: does each conclusion of the paper hold on this run?
+
+Every sentence is computed from the files the stages wrote; nothing is written in advance. A
+conclusion whose stage did not run is reported as not checked.
+"""
+
+import json
+
+import numpy as np
+
+from mrcal.output import read_csv
+
+TARGET_FIT = 0.20  # the issue's bound on |X - X_paper| / X_paper
+BACKWARD_SHARE = 0.10  # backward whirl below 10 % of forward: "no influence" of the backward critical
+
+
+def _json(path):
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def _verdict(flag):
+    return "**holds**" if flag else "**does not hold**"
+
+
+def proportionality(table):
+    """Largest relative spread of B / I over the currents at one film thickness (-)."""
+    h = np.round(table["film_thickness_m"], 9)
+    ratio = table["B_mean_abs_T"] / table["current_A"]
+    return max(float(np.ptp(ratio[h == v]) / np.mean(ratio[h == v])) for v in np.unique(h))
+
+
+def whirl_components(columns, window_s):
+    """Forward and backward synchronous whirl amplitudes (m) of the rotor centre over time.
+
+    The orbit y + i z of an imbalance response is F e^{i phi_T} + B e^{-i phi_T}; demodulating
+    with e^{-+i phi_T} and averaging over ``window_s`` (at least a revolution) separates F and B.
+    """
+    t, omega = columns["time_s"], columns["omega_rad_per_s"]
+    phase = np.concatenate([[0.0], np.cumsum(0.5 * (omega[1:] + omega[:-1]) * np.diff(t))])
+    orbit = columns["y_m"] + 1j * columns["z_m"]
+    n = max(int(round(window_s / np.median(np.diff(t)))), 1)
+    kernel = np.ones(n) / n
+    forward = np.abs(np.convolve(orbit * np.exp(-1j * phase), kernel, mode="valid"))
+    backward = np.abs(np.convolve(orbit * np.exp(1j * phase), kernel, mode="valid"))
+    return forward, backward
+
+
+def _magnetic(out):
+    sentences = []
+    induction = out / "calibrate" / "induction.csv"
+    if induction.exists():
+        spread = proportionality(read_csv(induction))
+        sentences.append(
+            f"“B proportional to I” {_verdict(spread < 1e-6)}: at every film thickness B/I "
+            f"varies by {spread:.1e} over the currents (linear materials).")
+    calibration = _json(out / "calibrate" / "calibration.json")
+    if calibration:
+        fit = calibration["fit"]["nonlinear"]
+        b_scale = fit["rms_residual"] / max(1e-300, _mean_b(out))
+        sentences.append(
+            f"“The law B = I/(X1 + X2 h) approximates the FEM induction with good accuracy” "
+            f"{_verdict(fit['R2'] > 0.99)}: R² = {fit['R2']:.6f}, rms residual "
+            f"{fit['rms_residual']:.2e} T ({100 * b_scale:.2f} % of the mean induction).")
+    compare = _json(out / "compare" / "compare.json")
+    if calibration and compare:
+        x1 = calibration["X1"] / calibration["paper"]["X1_A_per_T"] - 1
+        x2 = calibration["X2"] / calibration["paper"]["X2_A_per_T_m"] - 1
+        ok = abs(x1) <= TARGET_FIT and abs(x2) <= TARGET_FIT
+        sentences.append(
+            f"“The fitted constants reproduce the paper's” {_verdict(ok)} within "
+            f"{100 * TARGET_FIT:.0f} %: X1 = {calibration['X1']:.4f} A/T ({100 * x1:+.1f} %), "
+            f"X2 = {calibration['X2'] * 1e-3:.4f} A/(T mm) ({100 * x2:+.1f} %), X2 read per mm. "
+            "X2 follows from the layout (one film crossing per coil); X1 depends on the assumed "
+            "steel path and is not a prediction.")
+    return sentences
+
+
+def _mean_b(out):
+    table = read_csv(out / "calibrate" / "induction.csv")
+    return float(np.mean(table["B_mean_abs_T"]))
+
+
+def _campbell(out, speed_range):
+    critical = _json(out / "campbell" / "critical_speeds.json")
+    if not critical or speed_range is None:
+        return []
+    low, high = speed_range
+    passed = [w for w in critical["forward_rad_per_s"] if low <= w <= high]
+    backward = [w for w in critical["backward_rad_per_s"] if low <= w <= high]
+    return [
+        f"“The rotor passes the critical speeds during the acceleration once, maybe twice” "
+        f"{_verdict(1 <= len(passed) <= 2)}: {len(passed)} forward critical speed(s) in the "
+        f"ramp {low:g}–{high:g} rad/s ({', '.join(f'{w:.1f}' for w in passed) or 'none'} "
+        f"rad/s) and {len(backward)} backward one(s) "
+        f"({', '.join(f'{w:.1f}' for w in backward) or 'none'} rad/s)."]
+
+
+def _runup(out):
+    summary = _json(out / "simulate" / "summary.json")
+    if not summary or "findings" not in summary:
+        return []
+    numbers, holds = summary["findings"], summary["findings_hold"]
+    first = next(iter(summary["cases"].values()))
+    critical = numbers["nearest_forward_critical_rad_per_s"]
+    sentences = [
+        f"“The forward critical speed is passed where the Campbell diagram predicts” "
+        f"{_verdict(holds['forward_critical_passed_within_10_percent'])}: the 1 A run-up "
+        f"resonates (orbit lag through 90°) at {numbers['resonance_speed_rad_per_s']:.1f} rad/s, "
+        f"{100 * numbers['resonance_vs_campbell']:.1f} % from "
+        f"{numbers['nearest_forward_critical_rad_per_s']:.1f} rad/s; its largest orbit comes "
+        f"later, at {first['peak_amplitude_speed_rad_per_s']:.1f} rad/s "
+        f"({100 * (first['peak_amplitude_speed_rad_per_s'] / critical - 1):+.1f} %), as the "
+        "damping and the sweep rate shift an amplitude peak above the natural frequency.",
+        f"“More current gives a smaller vibration near the critical speed” "
+        f"{_verdict(holds['2A_smaller_peak_amplitude'])} (peak orbit at 2 A / at 1 A = "
+        f"{numbers['peak_amplitude_ratio_2A_to_1A']:.3f}) “but a larger force into the "
+        f"foundation” {_verdict(holds['2A_larger_peak_transmitted_force'])} (peak transmitted "
+        f"force ratio {numbers['peak_force_ratio_2A_to_1A']:.3f}).",
+        f"“The controlled current keeps the small peak” "
+        f"{_verdict(holds['controlled_peak_within_15_percent_of_2A'])} (controlled / 2 A peak = "
+        f"{numbers['peak_amplitude_ratio_controlled_to_2A']:.3f}, bound 1 ± 0.15) “and the force "
+        f"increase stays in the window of high current” "
+        f"{_verdict(holds['controlled_force_matches_1A_away_within_10_percent'])} (away from it "
+        f"the transmitted force differs from the 1 A case by "
+        f"{100 * numbers['force_difference_controlled_vs_1A_away']:.3g} %, bound 10 %).",
+    ]
+    return sentences + _backward(out, next(iter(summary["cases"])))
+
+
+def _backward(out, case):
+    path = out / "simulate" / f"case_{case}.csv"
+    if not path.exists():
+        return []
+    columns = read_csv(path)
+    window = 2 * np.pi / max(float(columns["omega_rad_per_s"].min()), 1e-9)
+    forward, backward = whirl_components(columns, window)
+    share = float(backward.max() / forward.max())
+    return [f"“The counter-rotating critical speed has no influence on the vibration” "
+            f"{_verdict(share < BACKWARD_SHARE)}: the backward whirl component of the {case} run-up "
+            f"never exceeds {100 * share:.2f} % of the largest forward one "
+            f"(bound {100 * BACKWARD_SHARE:.0f} %)."]
+
+
+def findings(out, speed_range=None):
+    """The findings as a list of sentences (Markdown with **bold** verdicts).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The run folder holding the stage sub-folders.
+    speed_range : (float, float), optional
+        Lowest and highest speed of the run-up, rad/s, for the Campbell sentence.
+    """
+    sentences = _magnetic(out) + _campbell(out, speed_range) + _runup(out)
+    return sentences or ["No stage produced results to check the paper's conclusions against."]

@@ -1,0 +1,99 @@
+"""The shipped example shows the paper's findings (section 5), by the issue's criteria.
+
+The three run-ups take ~15 s together, so they are run once per module. The convergence checks
+(tolerances tenfold tighter, kappa tenfold larger) need three more runs each and are marked slow;
+benchmarks/bench_rotor.py prints the same numbers.
+"""
+
+import numpy as np
+import pytest
+
+from dynamics import example
+from dynamics.campbell import campbell
+from dynamics.integrate import IntegratorSettings, integrate, outputs
+from dynamics.runup import RunUp
+
+SETTINGS = IntegratorSettings(method="LSODA", rtol=example.RTOL.value, atol=example.ATOL.value,
+                              record_interval=example.RECORD.value,
+                              max_step=example.MAX_STEP.value)
+
+
+def run_cases(settings=SETTINGS, kappa=None):
+    rotor, damper = example.rotor_example(), example.damper_example(kappa=kappa)
+    speed = example.speed_example()
+    columns = {}
+    for name, current in example.current_cases().items():
+        system = RunUp(rotor, (damper, damper), speed, current)
+        columns[name] = outputs(system, integrate(system, example.end_time_example(), settings))
+    return columns
+
+
+@pytest.fixture(scope="module")
+def cases():
+    return run_cases()
+
+
+@pytest.fixture(scope="module")
+def numbers(cases):
+    critical = campbell(example.rotor_example(), np.linspace(0, 600, 601)).forward_critical
+    return example.findings(cases, example.speed_example(), critical,
+                            example.CURRENT["low"].value)
+
+
+def test_example_values_are_documented():
+    for table in (example.ROTOR, example.DAMPER, example.FLUID, example.SPEED, example.CURRENT):
+        for name, value in table.items():
+            assert value.source in ("paper", "assumed") and len(value.reason) > 10, name
+    assert example.DAMPER["clearance"].source == "assumed"
+
+
+def test_the_rotor_passes_a_forward_critical_speed_near_the_campbell_prediction(numbers):
+    # 90 degrees of phase lag in the 1 A case, against the Campbell forward critical speed
+    assert numbers["resonance_vs_campbell"] < 0.10
+    ramp = example.speed_example()
+    assert ramp.omega_start < numbers["resonance_speed_rad_per_s"] < ramp.omega_end
+
+
+def test_2A_gives_a_smaller_peak_amplitude_and_a_larger_transmitted_force(numbers):
+    assert numbers["peak_amplitude_ratio_2A_to_1A"] < 1.0
+    assert numbers["peak_force_ratio_2A_to_1A"] > 1.0
+
+
+def test_controlled_current_keeps_the_2A_peak_and_the_1A_force(numbers):
+    assert abs(numbers["peak_amplitude_ratio_controlled_to_2A"] - 1.0) < 0.15
+    assert numbers["force_difference_controlled_vs_1A_away"] < 0.10
+    assert numbers["samples_away_from_window"] > 1000   # both sides of the window are compared
+
+
+def test_findings_hold_summarises_the_criteria(numbers):
+    assert all(example.findings_hold(numbers).values())
+
+
+def test_the_films_stay_open_and_the_backward_critical_speed_is_not_excited(cases):
+    # orbit well inside the 1 mm clearance; the lag passes 90 degrees once, at the forward
+    # critical speed, not a second time at the backward one (263 rad/s): no resonance there
+    clearance = example.DAMPER["clearance"].value
+    speed = example.speed_example()
+    for col in cases.values():
+        assert example.orbit_radius(col).max() < 0.5 * clearance
+    lag = example.phase_lag(cases["1A"], speed)
+    radius = example.orbit_radius(cases["1A"])
+    large = radius[1:] > 0.2 * radius.max()   # below that the film sticks and the lag is noise
+    assert np.count_nonzero(large & (lag[1:] >= np.pi / 2) & (lag[:-1] < np.pi / 2)) == 1
+    assert lag[-1] > 0.75 * np.pi   # well past the critical speed: towards anti-phase
+
+
+def _peaks(columns):
+    return np.array([example.peak(c)["peak_amplitude_m"] for c in columns.values()])
+
+
+@pytest.mark.slow
+def test_peaks_change_less_than_2_percent_with_tenfold_tighter_tolerances(cases):
+    tight = run_cases(SETTINGS.tightened(10.0))
+    np.testing.assert_allclose(_peaks(tight), _peaks(cases), rtol=0.02)
+
+
+@pytest.mark.slow
+def test_peaks_change_less_than_2_percent_with_tenfold_kappa(cases):
+    stiffer = run_cases(kappa=10.0 * example.KAPPA.value)
+    np.testing.assert_allclose(_peaks(stiffer), _peaks(cases), rtol=0.02)
