@@ -1,7 +1,24 @@
-"""Dynamics: short MR squeeze-film damper force, rigid rotor run-up, Campbell diagram."""
+"""Dynamics: short MR squeeze-film damper force, rigid rotor run-up, Campbell diagram.
 
+This package never imports ``fem``, ``geometry``, scikit-fem or ``mrcal``: it receives the
+induction law B(h, I) and the fluid and rotor parameters as plain SI values.
+"""
+
+from dynamics.campbell import campbell, locked_campbell
 from dynamics.damper import ShortMRDamper
 from dynamics.errors import DynamicsError, FilmContactError
+from dynamics.example import damper_example, rotor_example
+from dynamics.integrate import IntegratorSettings, integrate
 from dynamics.law import InductionLaw
+from dynamics.linear_damper import LinearDamper
+from dynamics.profiles import (ConstantCurrent, ConstantSpeed, CurrentVsSpeed, CurrentVsTime,
+                               SineRamp, SpeedTable)
+from dynamics.rotor import RigidRotor
+from dynamics.runup import RunUp
 
-__all__ = ["DynamicsError", "FilmContactError", "InductionLaw", "ShortMRDamper"]
+__all__ = [
+    "ConstantCurrent", "ConstantSpeed", "CurrentVsSpeed", "CurrentVsTime", "DynamicsError",
+    "FilmContactError", "InductionLaw", "IntegratorSettings", "LinearDamper", "RigidRotor",
+    "RunUp", "ShortMRDamper", "SineRamp", "SpeedTable", "campbell", "damper_example",
+    "integrate", "locked_campbell", "rotor_example",
+]

@@ -63,9 +63,11 @@ def _psi_bingham(sigma):
     """Psi_B = I / (G Z^2) of the Bingham film at sigma = 1 - rho: 1/3 (Newtonian) ... 1/2 (plug).
     """
     near = np.minimum(sigma, SERIES_SIGMA)
-    series = PLUG_SERIES[0]
-    for coefficient in PLUG_SERIES[1:]:
-        series = series * near + coefficient
+    series = PLUG_SERIES[0] * near
+    for coefficient in PLUG_SERIES[1:-1]:       # in place: one temporary for the whole Horner sum
+        series += coefficient
+        series *= near
+    series += PLUG_SERIES[-1]
     s = np.maximum(sigma, SERIES_SIGMA)
     r = 1.0 - s
     r2 = r * r
@@ -82,10 +84,11 @@ def _psi(rho, sigma, nu):
         return psi_b
     f_b = sigma * sigma * (3 - sigma) / 2
     r_log = np.maximum(rho, TINY)
-    phi1 = -rho * ((4 * rho ** 3 - 36 * rho) * rho * rho + 6 * rho * rho * np.log(r_log)
+    cube, square = rho ** 3, rho * rho
+    phi1 = -rho * ((4 * cube - 36 * rho) * rho * rho + 6 * rho * rho * np.log(r_log)
                    + 41 * rho * rho - 9) / 12
-    phi2 = rho ** 3 * (rho - 2) * (rho * rho + 2 * rho - 5) / 6
-    f = f_b + nu * rho * (3 - rho * rho) / 2
+    phi2 = cube * (rho - 2) * (square + 2 * rho - 5) / 6
+    f = f_b + nu * rho * (3 - square) / 2
     return (psi_b * f_b * f_b + nu * phi1 + nu * nu * phi2) / (f * f)
 
 
@@ -131,10 +134,11 @@ def yielded_gradient(a, kz, nu):
         a / G in [0, 1].
     """
     lam = 1.0 - nu
-    den = 3 * lam * a + 2 * kz + TINY
-    w = 3 * lam * a / den
+    plug, newtonian = 3 * lam * a, 2 * kz
+    den = plug + newtonian + TINY
+    w = plug / den
     root_w = np.sqrt(np.maximum(w, TINY))
-    mu = _trig_angle(w, root_w, 2 * kz / den, nu * (2 - nu))
+    mu = _trig_angle(w, root_w, newtonian / den, nu * (2 - nu))
     rho = np.minimum(2 * np.sin(mu / 3) / root_w, 1.0)
     return kz + lam * a * (1.5 - 0.5 * rho * rho), rho
 
@@ -165,9 +169,10 @@ def cavitation_gradient(a, k, drop, nu):
     its largest root, in the same trigonometric form as ``yielded_gradient``.
     """
     lam = 1.0 - nu
-    den = 3 * lam * a * a + 2 * k * drop + TINY
-    w = 3 * lam * a * a / den
-    mu = _trig_angle(w, np.sqrt(w), 2 * k * drop / den, nu)
+    plug, newtonian = 3 * lam * a * a, 2 * k * drop
+    den = plug + newtonian + TINY
+    w = plug / den
+    mu = _trig_angle(w, np.sqrt(w), newtonian / den, nu)
     return 2 * np.sqrt(den / 3) * np.cos(np.pi / 6 + mu / 3)
 
 
@@ -200,20 +205,27 @@ def film_load(a, k, sign, half_length, drop_to_cavitation, nu):
     cavitated = (sign > 0) & (drop > drop_to_cavitation)
     if not cavitated.any():
         return -2 * sign * _moment(g, rho, yielded, half_length, nu)
-    excess = np.where(cavitated, drop - drop_to_cavitation, 0.5 * drop + TINY)
+    # the cavitation edge only where there is one (a fraction of the nodes)
+    a, k, excess = (_where_true(x, cavitated) for x in (a, k, drop - drop_to_cavitation))
     g_c = cavitation_gradient(a, k, excess, nu)
     rho_c = np.minimum(a / (g_c + TINY), 1.0)
     ratio_c = _drop_ratio(rho_c, 1.0 - rho_c, nu)
-    both = np.concatenate([rho, rho_c], axis=-1)          # one Psi evaluation for both
+    both = np.concatenate([rho.ravel(), rho_c])             # one Psi evaluation for both
     psi_both = _psi(both, 1.0 - both, nu)
-    psi, psi_c = psi_both[..., :rho.shape[-1]], psi_both[..., rho.shape[-1]:]
-    moment = _moment(g, rho, yielded, half_length, nu, psi)
-    moment_c = excess * excess * psi_c / (g_c * ratio_c * ratio_c + TINY)   # G_c Z_c^2 Psi
+    moment = _moment(g, rho, yielded, half_length, nu, psi_both[:rho.size].reshape(rho.shape))
+    moment_c = excess * excess * psi_both[rho.size:] / (g_c * ratio_c * ratio_c + TINY)
     if nu > 0:
         core = 2 * k * excess <= nu * a * a      # the cavitation edge lies in the unyielded core
         z_core = np.sqrt(2 * excess * nu / (k + TINY))
         moment_c = np.where(core, 2 * excess * z_core / 3, moment_c)
-    return 2 * (np.where(cavitated, moment_c, 0.0) - sign * moment)
+    load = -2 * sign * moment
+    load[cavitated] = 2 * (moment_c - _where_true(moment, cavitated))   # sign = +1 there
+    return load
+
+
+def _where_true(x, mask):
+    """The entries of ``x`` (broadcast to the shape of ``mask``) where ``mask`` holds."""
+    return (x if np.shape(x) == mask.shape else np.broadcast_to(x, mask.shape))[mask]
 
 
 def _moment(g, rho, yielded, z, nu, psi=None):

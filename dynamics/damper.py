@@ -133,9 +133,8 @@ class ShortMRDamper:
             The film closes somewhere (h <= 0); the message names the state.
         """
         state, shape = self._states(y, z, vy, vz, current)
-        load, cos, sin = self._film(*state)
-        fy = -self.radius * np.sum(load * cos, axis=1)
-        fz = -self.radius * np.sum(load * sin, axis=1)
+        load, trig = self._film(*state)
+        fy, fz = -self.radius * (load * trig).sum(axis=-1)       # trig = (cos, sin) at the nodes
         if shape == ():
             return float(fy[0]), float(fz[0])
         return fy.reshape(shape), fz.reshape(shape)
@@ -207,20 +206,27 @@ class ShortMRDamper:
     def _local(self, phi, y, z, vy, vz, current):
         """Plug gradient a (Pa/m), Newtonian coefficient k (Pa/m^2), sign(hdot), cos, sin at phi."""
         cos, sin = np.cos(phi), np.sin(phi)
+        a, k, hdot = self._coefficients(cos, sin, y, z, vy, vz, current)
+        return a, k, np.sign(hdot), cos, sin
+
+    def _coefficients(self, cos, sin, y, z, vy, vz, current):
+        """a (Pa/m), k (Pa/m^2) and hdot (m/s) at the angles of cos, sin; states per row."""
         h = self.clearance - y[:, None] * cos - z[:, None] * sin
         hdot = -vy[:, None] * cos - vz[:, None] * sin
         b = self.law.B(h, current[:, None])
         a = (2 * self.k_tau) * b * b / h
         k = (12 * self.viscosity) * np.abs(hdot) / (h * h * h)
-        return a, k, np.sign(hdot), cos, sin
+        return a, k, hdot
 
     def _film(self, y, z, vy, vz, current):
-        """Film load (Pa m) times weight (rad) at the nodes, and cos, sin there; shape (M, n)."""
+        """Film load (Pa m) times weight (rad) at the nodes, shape (M, n), and (cos, sin) there,
+        shape (2, M, n)."""
         psi = np.arctan2(vz, vy)[:, None] + np.pi / 2          # start of the suction arc
         drop_cav = self.p_ambient - self.p_cavitation
         half = self.length / 2
         rule, samples = self._rules
-        a, k, _, _, _ = self._local(psi + samples, y, z, vy, vz, current)
+        phi = psi + samples
+        a, k, _ = self._coefficients(np.cos(phi), np.sin(phi), y, z, vy, vz, current)
         suction = slice(0, 2 * int(self.nodes) + 1)
         drop = bingham.centre_drop(a[:, suction], k[:, suction], half, self.nu)[0]
         edges = quadrature.circle_edges(samples[suction], drop - drop_cav)
@@ -228,8 +234,12 @@ class ShortMRDamper:
             edges = quadrature.yield_onset_edges(edges, samples, self.nu * a - k * half,
                                                  GRADED_PANELS)
         theta, weight = quadrature.panel_rule(edges, rule)
-        a, k, sign, cos, sin = self._local(psi + theta, y, z, vy, vz, current)
-        return weight * bingham.film_load(a, k, sign, half, drop_cav, self.nu), cos, sin
+        theta += psi
+        trig = np.empty((2,) + theta.shape)
+        np.cos(theta, out=trig[0])
+        np.sin(theta, out=trig[1])
+        a, k, hdot = self._coefficients(*trig, y, z, vy, vz, current)
+        return weight * bingham.film_load(a, k, np.sign(hdot), half, drop_cav, self.nu), trig
 
 
 def _check_number(name, value, minimum=None, strict=False):

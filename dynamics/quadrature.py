@@ -45,7 +45,7 @@ def panel_rule(edges, rule):
     nodes, weights : ndarray, shape (M, P * n)
     """
     t, wt = rule
-    width = np.diff(edges, axis=1)[..., None]
+    width = (edges[:, 1:] - edges[:, :-1])[..., None]
     nodes = edges[:, :-1, None] + width * t
     return nodes.reshape(len(edges), -1), (width * wt).reshape(len(edges), -1)
 
@@ -69,7 +69,7 @@ def crossings(theta, f):
     """
     f0, f1 = f[:, :-1], f[:, 1:]
     change = (f0 >= 0) != (f1 >= 0)
-    root = theta[:-1] + np.diff(theta) * f0 / (f0 - f1 + ~change)   # interpolated where change
+    root = theta[:-1] + (theta[1:] - theta[:-1]) * f0 / (f0 - f1 + ~change)   # where change
     lo = np.where(change, root, np.inf).min(axis=1)
     hi = np.where(change, root, -np.inf).max(axis=1)
     return lo, hi, lo <= theta[-1]
