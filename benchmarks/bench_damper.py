@@ -2,7 +2,9 @@
 
 Prints, in one run: one force call at default accuracy; the brute-force reference (phi x Z grid,
 cubic solved at every node, trapezoidal rule in Z) at a grid that reaches the same 1e-4 accuracy
-target, with its measured error; their ratio; the throughput of the array form for 10 000 states.
+target, with its measured error; their ratio; the throughput of the array form for 10 000 states;
+and for the bilinear model of the run-ups: one call, one call with the 2 states of both supports
+(one rotor right-hand side), 10 000 states.
 """
 
 import argparse
@@ -72,6 +74,12 @@ def main(argv=None):
         soft = example_damper(model=model, kappa=kappa)
         t_soft = best_time(lambda: soft.force(*STATE), 2000)
         print(f"force, {model} kappa={kappa:g}:        {t_soft * 1e6:8.1f} us per call")
+        supports = tuple(np.array([x, 0.8 * x]) for x in STATE)   # one call per rotor rhs
+        t_pair = best_time(lambda: soft.force(*supports), 2000)
+        print(f"force, {model}, 2 states (supports): {t_pair * 1e6:7.1f} us per call")
+        t_soft_array = best_time(lambda: soft.force(*states), 1, repeat=3)
+        print(f"array form, {model}, 10 000 states: {t_soft_array:8.3f} s "
+              f"({t_soft_array / 1e4 * 1e6:.1f} us per state)")
 
 
 if __name__ == "__main__":

@@ -96,9 +96,9 @@ def _drop_ratio(rho, sigma, nu):
     """centre_drop / (G Z) on the yielded branch: 1/2 (Newtonian) ... 1 (Bingham plug)."""
     if nu == 0:
         return (3 - 2 * sigma) / (3 - sigma)
-    s2 = sigma * sigma
-    return ((s2 * (3 - 2 * sigma) + nu * rho * rho * (3 - 2 * rho))
-            / (s2 * (3 - sigma) + nu * rho * (3 - rho * rho)))
+    s2, nu_rho = sigma * sigma, nu * rho
+    return ((s2 * (3 - 2 * sigma) + nu_rho * rho * (3 - 2 * rho))
+            / (s2 * (3 - sigma) + nu_rho * (3 - rho * rho)))
 
 
 def _trig_angle(w, root_w, v, shift):
@@ -206,19 +206,19 @@ def film_load(a, k, sign, half_length, drop_to_cavitation, nu):
     if not cavitated.any():
         return -2 * sign * _moment(g, rho, yielded, half_length, nu)
     # the cavitation edge only where there is one (a fraction of the nodes)
-    a, k, excess = (_where_true(x, cavitated) for x in (a, k, drop - drop_to_cavitation))
-    g_c = cavitation_gradient(a, k, excess, nu)
-    rho_c = np.minimum(a / (g_c + TINY), 1.0)
+    a_c, k_c, excess = (_where_true(x, cavitated) for x in (a, k, drop - drop_to_cavitation))
+    g_c = cavitation_gradient(a_c, k_c, excess, nu)
+    rho_c = np.minimum(a_c / (g_c + TINY), 1.0)
     ratio_c = _drop_ratio(rho_c, 1.0 - rho_c, nu)
     both = np.concatenate([rho.ravel(), rho_c])             # one Psi evaluation for both
     psi_both = _psi(both, 1.0 - both, nu)
     moment = _moment(g, rho, yielded, half_length, nu, psi_both[:rho.size].reshape(rho.shape))
     moment_c = excess * excess * psi_both[rho.size:] / (g_c * ratio_c * ratio_c + TINY)
     if nu > 0:
-        core = 2 * k * excess <= nu * a * a      # the cavitation edge lies in the unyielded core
-        z_core = np.sqrt(2 * excess * nu / (k + TINY))
+        core = 2 * k_c * excess <= nu * a_c * a_c    # the cavitation edge lies in the unyielded core
+        z_core = np.sqrt(2 * excess * nu / (k_c + TINY))
         moment_c = np.where(core, 2 * excess * z_core / 3, moment_c)
-    load = -2 * sign * moment
+    load = np.asarray(-2 * sign * moment)          # an array also for 0-d input
     load[cavitated] = 2 * (moment_c - _where_true(moment, cavitated))   # sign = +1 there
     return load
 

@@ -19,6 +19,7 @@ import numpy as np
 
 PANELS = 3   # panels per arc: the suction arc needs up to two cavitation edges inside
 SQUEEZE_EDGES = np.pi + np.linspace(0.0, np.pi, PANELS + 1)[1:]
+THIRDS = np.concatenate([[0.0, np.pi / 3, 2 * np.pi / 3, np.pi], SQUEEZE_EDGES])  # no edge found
 ZEROS = np.array([0.0, np.pi, np.pi, 2 * np.pi])[:, None]    # the zero of hdot of each ladder
 SIDES = np.array([1.0, 1.0, -1.0, -1.0])[:, None]           # each ladder runs into its arc
 
@@ -67,11 +68,12 @@ def crossings(theta, f):
         First and last crossing angle, rad (inf and -inf where there is none).
     found : ndarray of bool, shape (M,)
     """
-    f0, f1 = f[:, :-1], f[:, 1:]
-    change = (f0 >= 0) != (f1 >= 0)
-    root = theta[:-1] + (theta[1:] - theta[:-1]) * f0 / (f0 - f1 + ~change)   # where change
-    lo = np.where(change, root, np.inf).min(axis=1)
-    hi = np.where(change, root, -np.inf).max(axis=1)
+    above = f >= 0
+    change = above[:, :-1] != above[:, 1:]
+    f0 = f[:, :-1]
+    root = theta[:-1] + (theta[1:] - theta[:-1]) * f0 / (f0 - f[:, 1:] + ~change)  # where change
+    lo = np.minimum.reduce(np.where(change, root, np.inf), axis=1)
+    hi = np.maximum.reduce(np.where(change, root, -np.inf), axis=1)
     return lo, hi, lo <= theta[-1]
 
 
@@ -96,15 +98,12 @@ def circle_edges(theta, excess):
         physical states) lower the order of the rule, not its correctness.
     """
     lo, hi, found = crossings(theta, excess)
-    single = lo == hi
-    lo, hi = np.where(found, lo, np.pi / 3), np.where(found, hi, 2 * np.pi / 3)
-    m = len(excess)
-    edges = np.empty((m, 2 * PANELS + 1))
-    edges[:, 0] = 0.0
-    edges[:, 1] = np.where(single & (lo >= np.pi / 2), lo / 2, lo)
-    edges[:, 2] = np.where(single & (lo < np.pi / 2), (lo + np.pi) / 2, hi)
-    edges[:, 3] = np.pi
-    edges[:, 4:] = SQUEEZE_EDGES
+    single = lo == hi                      # False without a crossing (inf, -inf)
+    left = lo >= np.pi / 2                 # the larger side of a single edge, to be halved
+    edges = np.empty((len(excess), 2 * PANELS + 1))
+    edges[:] = THIRDS
+    edges[found, 1] = np.where(single & left, lo / 2, lo)[found]
+    edges[found, 2] = np.where(single & ~left, (lo + np.pi) / 2, hi)[found]
     return edges
 
 

@@ -1,6 +1,6 @@
 """Export of a magnetostatic solution to VTU for ParaView."""
 
-from geometry.export import to_meshio
+from geometry.export import to_meshio, write_meshio
 from fem.induction import element_mean_induction, flux_density
 
 
@@ -11,8 +11,6 @@ def vertex_values(basis, a):
 
 def write_field_vtu(path, tagged_mesh, solution, current):
     """Write A_z (point data, Wb/m) and B_x, B_y, |B| (cell means, T) at ``current`` (A)."""
-    import meshio
-
     a = solution.scaled(current)
     bx, by = flux_density(solution.basis, a)
     dx = solution.basis.dx
@@ -21,5 +19,4 @@ def write_field_vtu(path, tagged_mesh, solution, current):
         tagged_mesh, point_data={"A_z_Wb_per_m": vertex_values(solution.basis, a)},
         cell_data={"B_x_T": (bx * dx).sum(axis=1) / area, "B_y_T": (by * dx).sum(axis=1) / area,
                    "B_abs_T": element_mean_induction(solution.basis, a)})
-    meshio.write(path, mesh)
-    return path
+    return write_meshio(path, mesh)

@@ -1,6 +1,26 @@
 """Mesh export through meshio (VTU for ParaView, MSH for gmsh), with region tags."""
 
+import os
+from pathlib import Path
+
 import numpy as np
+
+
+def write_meshio(path, mesh, **options):
+    """``meshio.write`` to a temporary name beside ``path``, then rename: never a truncated file.
+
+    The temporary name keeps the suffix, from which meshio picks the format.
+    """
+    import meshio
+
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    try:
+        meshio.write(tmp, mesh, **options)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
 
 
 def to_meshio(tagged_mesh, point_data=None, cell_data=None):
@@ -26,13 +46,9 @@ def write_mesh(path, tagged_mesh):
 
     For .msh the tags are also written as gmsh physical groups. Coordinates in metres.
     """
-    import meshio
-
     mesh = to_meshio(tagged_mesh)
     if str(path).endswith(".msh"):
         tags = mesh.cell_data["region"][0]
         mesh.cell_data = {"gmsh:physical": [tags], "gmsh:geometrical": [tags]}
-        meshio.write(path, mesh, file_format="gmsh22", binary=False)
-    else:
-        meshio.write(path, mesh)
-    return path
+        return write_meshio(path, mesh, file_format="gmsh22", binary=False)
+    return write_meshio(path, mesh)

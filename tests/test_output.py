@@ -1,0 +1,45 @@
+"""Outputs are written whole: a failure while writing never leaves a truncated or partial file."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from mrcal import output
+
+
+def test_csv_round_trip_keeps_12_digits(tmp_path):
+    path = tmp_path / "a.csv"
+    values = np.array([1.0 / 3.0, 2.5e-9, -7.0])
+    output.write_csv(path, {"x_m": values, "film": ["top", "bottom", "top"]})
+    back = output.read_csv(path)
+    assert back["x_m"] == pytest.approx(values, rel=1e-11)
+    assert list(back["film"]) == ["top", "bottom", "top"]
+
+
+def test_a_failed_write_keeps_the_previous_file_and_leaves_no_temporary(tmp_path, monkeypatch):
+    path = tmp_path / "a.csv"
+    output.write_csv(path, {"x_m": [1.0, 2.0]})
+    before = path.read_bytes()
+
+    def interrupted(src, dst):
+        raise KeyboardInterrupt  # as if the user pressed Ctrl-C just before the rename
+
+    monkeypatch.setattr(os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        output.write_csv(path, {"x_m": np.arange(100000.0)})
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["a.csv"]
+
+
+def test_unequal_columns_are_refused_before_writing(tmp_path):
+    with pytest.raises(ValueError, match="unequal length"):
+        output.write_csv(tmp_path / "b.csv", {"t_s": [0, 1], "y_m": [0]})
+    assert not (tmp_path / "b.csv").exists()
+
+
+def test_json_converts_numpy_and_writes_null_for_nan(tmp_path):
+    path = output.write_json(tmp_path / "c.json", {"a": np.float64(1.5), "b": np.arange(2),
+                                                   "c": float("nan")})
+    assert json.loads(path.read_text()) == {"a": 1.5, "b": [0, 1], "c": None}
