@@ -230,49 +230,62 @@ def away_from_window(columns, low_current, settle_time):
     return low & settled
 
 
+def _relative_to_nearest(speed, critical):
+    """The forward critical speed nearest to ``speed`` (rad/s) and their relative distance."""
+    nearest = critical[np.abs(critical - speed).argmin()] if critical.size else np.nan
+    return float(nearest), float(abs(speed - nearest) / nearest)
+
+
 def findings(columns, speed, forward_critical, low_current, settle_time=0.1):
     """The numbers behind the paper's four findings, from the three cases' output columns.
 
     Parameters
     ----------
     columns : dict
-        ``{"1A": ..., "2A": ..., "controlled": ...}`` output columns of each case (SI).
+        ``{"1A": ..., "2A": ..., "controlled": ...}`` output columns of the low-current,
+        high-current and controlled cases (SI), in that order of roles whatever the currents.
     speed : speed profile of the run
     forward_critical : sequence of float
         Forward critical speeds of the Campbell diagram, rad/s.
     low_current : float
         The controlled case's current away from the critical window, A.
     settle_time : float
-        Time after a current switch left out of the comparison with the 1 A case, s: five
-        time constants 1 / (zeta omega_c) of the switch transient (zeta ~ 0.25, 200 rad/s).
+        Time after a current switch left out of the comparison with the low-current case, s:
+        five time constants 1 / (zeta omega_c) of the switch transient (zeta ~ 0.25, 200 rad/s).
 
     Returns
     -------
     dict
-        ``resonance_speed_rad_per_s`` (90 degrees of lag in the 1 A case) and its relative
-        distance to the nearest forward critical speed; peak ratios 2 A / 1 A and controlled /
-        2 A; the largest relative difference of the transmitted force between the controlled
-        and the 1 A case away from the window (where the 1 A force exceeds 10 % of its peak).
+        ``resonance_speed_rad_per_s`` (90 degrees of lag in the low-current case) and its
+        relative distance to the nearest forward critical speed; the same for the speed of the
+        largest low-current orbit (``peak_amplitude_speed_low_rad_per_s``, ``peak_vs_campbell``);
+        peak ratios high / low and controlled / high; the largest relative difference of the
+        transmitted force between the controlled and the low-current case away from the window
+        (where the low-current force exceeds 10 % of its peak).
     """
     low, high, controlled = columns["1A"], columns["2A"], columns["controlled"]
-    resonance = resonance_speed(low, speed)
     critical = np.asarray(forward_critical, dtype=float)
-    nearest = critical[np.abs(critical - resonance).argmin()] if critical.size else np.nan
+    resonance = resonance_speed(low, speed)
+    nearest, resonance_distance = _relative_to_nearest(resonance, critical)
     p_low, p_high, p_ctrl = peak(low), peak(high), peak(controlled)
+    peak_speed = p_low["peak_amplitude_speed_rad_per_s"]
     away = away_from_window(controlled, low_current, settle_time)
     f_low, f_ctrl = transmitted_force(low), transmitted_force(controlled)
     away &= f_low > 0.1 * f_low.max()
     difference = np.abs(f_ctrl[away] - f_low[away]) / f_low[away]
     return {
         "resonance_speed_rad_per_s": resonance,
-        "nearest_forward_critical_rad_per_s": float(nearest),
-        "resonance_vs_campbell": float(abs(resonance - nearest) / nearest),
-        "peak_amplitude_ratio_2A_to_1A": p_high["peak_amplitude_m"] / p_low["peak_amplitude_m"],
-        "peak_force_ratio_2A_to_1A": (p_high["peak_transmitted_force_N"]
-                                      / p_low["peak_transmitted_force_N"]),
-        "peak_amplitude_ratio_controlled_to_2A": (p_ctrl["peak_amplitude_m"]
-                                                  / p_high["peak_amplitude_m"]),
-        "force_difference_controlled_vs_1A_away": float(difference.max()) if away.any() else
+        "nearest_forward_critical_rad_per_s": nearest,
+        "resonance_vs_campbell": resonance_distance,
+        "peak_amplitude_speed_low_rad_per_s": peak_speed,
+        "peak_vs_campbell": _relative_to_nearest(peak_speed, critical)[1],
+        "peak_amplitude_ratio_high_to_low": (p_high["peak_amplitude_m"]
+                                             / p_low["peak_amplitude_m"]),
+        "peak_force_ratio_high_to_low": (p_high["peak_transmitted_force_N"]
+                                         / p_low["peak_transmitted_force_N"]),
+        "peak_amplitude_ratio_controlled_to_high": (p_ctrl["peak_amplitude_m"]
+                                                    / p_high["peak_amplitude_m"]),
+        "force_difference_controlled_vs_low_away": float(difference.max()) if away.any() else
         float("nan"),
         "samples_away_from_window": int(away.sum()),
     }
@@ -282,10 +295,11 @@ def findings_hold(numbers):
     """Whether each of the paper's findings holds by the issue's criteria (see :func:`findings`)."""
     return {
         "forward_critical_passed_within_10_percent": numbers["resonance_vs_campbell"] < 0.10,
-        "2A_smaller_peak_amplitude": numbers["peak_amplitude_ratio_2A_to_1A"] < 1.0,
-        "2A_larger_peak_transmitted_force": numbers["peak_force_ratio_2A_to_1A"] > 1.0,
-        "controlled_peak_within_15_percent_of_2A":
-            abs(numbers["peak_amplitude_ratio_controlled_to_2A"] - 1.0) < 0.15,
-        "controlled_force_matches_1A_away_within_10_percent":
-            numbers["force_difference_controlled_vs_1A_away"] < 0.10,
+        "high_current_smaller_peak_amplitude": numbers["peak_amplitude_ratio_high_to_low"] < 1.0,
+        "high_current_larger_peak_transmitted_force":
+            numbers["peak_force_ratio_high_to_low"] > 1.0,
+        "controlled_peak_within_15_percent_of_high":
+            abs(numbers["peak_amplitude_ratio_controlled_to_high"] - 1.0) < 0.15,
+        "controlled_force_matches_low_away_within_10_percent":
+            numbers["force_difference_controlled_vs_low_away"] < 0.10,
     }

@@ -98,7 +98,10 @@ def _run(args, argv):
     if args.command == "config":
         return _config_action(study, args)
     out = args.out or Path("results") / args.command
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ConfigError(f"--out {out}: cannot make the output folder: {error.strerror}") from None
     write_run_info(out, study, argv)
     module = importlib.import_module(f"mrcal.{args.command}")
     result = module.execute(study, out, args) or {}

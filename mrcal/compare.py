@@ -10,6 +10,7 @@ import json
 import logging
 from pathlib import Path
 
+from mrcal.errors import ConfigError
 from mrcal.fit import PAPER_X1, PAPER_X2, X2_READING
 from mrcal.output import write_json, write_text
 
@@ -27,27 +28,19 @@ def add_arguments(parser):
                         help="when no --calibration is given, calibrate on the coarse mesh")
 
 
-class CalibrationFileError(ValueError):
-    """A calibration.json that cannot be read; ``field`` names the option."""
-
-    field = "calibration"
-
-    def __init__(self, message):
-        super().__init__(f"--calibration: {message}")
-
-
 def load_calibration(path):
-    """X1 (A/T), X2 (A/(T m)) and the fit records of a calibration.json."""
+    """X1 (A/T), X2 (A/(T m)) and the fit records of a calibration.json.
+
+    The file is checked by the one loader the run-up uses too (dynamics.InductionLaw.from_json):
+    unreadable files, missing or non-numeric X1, X2 and non-physical values are refused there.
+    """
+    from dynamics import DynamicsError, InductionLaw
+
     try:
-        record = json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise CalibrationFileError(f"file not found: {path}") from None
-    except ValueError as error:
-        raise CalibrationFileError(f"not JSON: {path}: {error}") from None
-    if not (isinstance(record, dict)
-            and all(isinstance(record.get(k), (int, float)) for k in ("X1", "X2"))):
-        raise CalibrationFileError(f"{path} has no numeric top-level X1 and X2")
-    return record
+        InductionLaw.from_json(path)
+    except DynamicsError as error:
+        raise ConfigError(f"--calibration: {error.message}") from None
+    return json.loads(Path(path).read_text())
 
 
 def relative(value, reference):

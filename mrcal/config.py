@@ -146,7 +146,8 @@ def _to_si(where, value, param, token):
         return value
     if kind in (list, tuple):
         if not isinstance(value, list) or not value:
-            raise ConfigError(f"{where}: expected a non-empty list of numbers, got {value!r}")
+            raise ConfigError(f"{where}: expected a non-empty list of numbers such as [1.0, 2.0], "
+                              f"got {value!r}")
         for item in value:
             _check_number(where, item, param)
         return units.to_si(value, token) if token else tuple(float(v) for v in value)
@@ -235,12 +236,13 @@ class Study:
         param = self.schema[section][name]
         return self._values[section][name] == _to_si("", _plain(param.default), param, param.unit)
 
-    def build(self, section, cls, **extra):
+    def build(self, section, cls, labels=None, **extra):
         """Construct the frozen dataclass ``cls`` from ``section``.
 
         Fields are taken by name from the section (SI values); ``extra`` adds or replaces
         arguments. An exception with a ``field`` attribute raised by ``cls`` is re-raised as a
-        :class:`ConfigError` that names the configuration key.
+        :class:`ConfigError` that names the configuration key, or ``labels[field]`` for a field
+        that does not come from the configuration (e.g. a command-line option).
         """
         values = self.si(section)
         kwargs = {
@@ -255,9 +257,11 @@ class Study:
             field = getattr(error, "field", None)
             if field is None:
                 raise
-            raise ConfigError(f"{self._field_key(section, field)}: {_message(error)}") from error
+            raise ConfigError(f"{self._field_key(section, field, labels)}: {_message(error)}") from error
 
-    def _field_key(self, section, field):
+    def _field_key(self, section, field, labels=None):
+        if labels and field in labels:
+            return labels[field]
         if field in self.schema.get(section, {}):
             return self.key(section, field)
         return f"{section}.{field}"

@@ -54,8 +54,9 @@ def _magnetic(out):
     if induction.exists():
         spread = proportionality(read_csv(induction))
         sentences.append(
-            f"“B proportional to I” {_verdict(spread < 1e-6)}: at every film thickness B/I "
-            f"varies by {spread:.1e} over the currents (linear materials).")
+            f"“B proportional to I” holds by construction here, not as a finding: the "
+            f"materials are linear, so one solve at 1 A is scaled to every current (B/I spread "
+            f"{spread:.1e}); tests/test_fem.py checks this linearity against separate solves.")
     calibration = _json(out / "calibrate" / "calibration.json")
     if calibration:
         fit = calibration["fit"]["nonlinear"]
@@ -103,29 +104,28 @@ def _runup(out):
     if not summary or "findings" not in summary:
         return []
     numbers, holds = summary["findings"], summary["findings_hold"]
-    first = next(iter(summary["cases"].values()))
-    critical = numbers["nearest_forward_critical_rad_per_s"]
+    low, high = (name.replace("A", " A") for name in list(summary["cases"])[:2])
     sentences = [
         f"“The forward critical speed is passed where the Campbell diagram predicts” "
-        f"{_verdict(holds['forward_critical_passed_within_10_percent'])}: the 1 A run-up "
+        f"{_verdict(holds['forward_critical_passed_within_10_percent'])}: the {low} run-up "
         f"resonates (orbit lag through 90°) at {numbers['resonance_speed_rad_per_s']:.1f} rad/s, "
         f"{100 * numbers['resonance_vs_campbell']:.1f} % from "
         f"{numbers['nearest_forward_critical_rad_per_s']:.1f} rad/s; its largest orbit comes "
-        f"later, at {first['peak_amplitude_speed_rad_per_s']:.1f} rad/s "
-        f"({100 * (first['peak_amplitude_speed_rad_per_s'] / critical - 1):+.1f} %), as the "
-        "damping and the sweep rate shift an amplitude peak above the natural frequency.",
+        f"later, at {numbers['peak_amplitude_speed_low_rad_per_s']:.1f} rad/s "
+        f"({100 * numbers['peak_vs_campbell']:+.1f} %), as the damping and the sweep rate shift "
+        "an amplitude peak above the natural frequency.",
         f"“More current gives a smaller vibration near the critical speed” "
-        f"{_verdict(holds['2A_smaller_peak_amplitude'])} (peak orbit at 2 A / at 1 A = "
-        f"{numbers['peak_amplitude_ratio_2A_to_1A']:.3f}) “but a larger force into the "
-        f"foundation” {_verdict(holds['2A_larger_peak_transmitted_force'])} (peak transmitted "
-        f"force ratio {numbers['peak_force_ratio_2A_to_1A']:.3f}).",
+        f"{_verdict(holds['high_current_smaller_peak_amplitude'])} (peak orbit at {high} / at "
+        f"{low} = {numbers['peak_amplitude_ratio_high_to_low']:.3f}) “but a larger force into "
+        f"the foundation” {_verdict(holds['high_current_larger_peak_transmitted_force'])} (peak "
+        f"transmitted force ratio {numbers['peak_force_ratio_high_to_low']:.3f}).",
         f"“The controlled current keeps the small peak” "
-        f"{_verdict(holds['controlled_peak_within_15_percent_of_2A'])} (controlled / 2 A peak = "
-        f"{numbers['peak_amplitude_ratio_controlled_to_2A']:.3f}, bound 1 ± 0.15) “and the force "
-        f"increase stays in the window of high current” "
-        f"{_verdict(holds['controlled_force_matches_1A_away_within_10_percent'])} (away from it "
-        f"the transmitted force differs from the 1 A case by "
-        f"{100 * numbers['force_difference_controlled_vs_1A_away']:.3g} %, bound 10 %).",
+        f"{_verdict(holds['controlled_peak_within_15_percent_of_high'])} (controlled / {high} "
+        f"peak = {numbers['peak_amplitude_ratio_controlled_to_high']:.3f}, bound 1 ± 0.15) “and "
+        f"the force increase stays in the window of high current” "
+        f"{_verdict(holds['controlled_force_matches_low_away_within_10_percent'])} (away from it "
+        f"the transmitted force differs from the {low} case by "
+        f"{100 * numbers['force_difference_controlled_vs_low_away']:.3g} %, bound 10 %).",
     ]
     return sentences + _backward(out, next(iter(summary["cases"])))
 

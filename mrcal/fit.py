@@ -68,13 +68,17 @@ def _statistics(jacobian, residuals, data):
     return (float(half[0]), float(half[1])), float(r2)
 
 
+class FitError(ValueError):
+    """Data that the law B = I / (X1 + X2 h) cannot be fitted to."""
+
+
 def _check(film_thickness, current, induction):
     h, i, b = (np.asarray(v, dtype=float) for v in (film_thickness, current, induction))
     if not (h.shape == i.shape == b.shape) or h.size < 3:
-        raise ValueError("film thickness, current and induction must be equal-length arrays of "
+        raise FitError("film thickness, current and induction must be equal-length arrays of "
                          "at least 3 points")
     if np.any(b <= 0) or not np.all(np.isfinite(b)):
-        raise ValueError("the induction must be positive and finite to fit I / B")
+        raise FitError("the induction must be positive and finite to fit I / B")
     return h, i, b
 
 
@@ -117,7 +121,7 @@ def fit_nonlinear(film_thickness, current, induction, start=None):
                              xtol=1e-15, ftol=1e-15, gtol=1e-15)
     x1, x2_mm = solution.x
     residuals = -solution.fun
-    jacobian = -solution.jac * np.array([1.0, 1e-3])  # d(model)/d(X1, X2 per metre)
+    jacobian = solution.jac * np.array([1.0, 1e-3])  # residual = model - B: d(model)/d(X1, X2 [per m])
     ci, r2 = _statistics(jacobian, residuals, b)
     return LawFit(float(x1), float(x2_mm * 1e3), ci, residuals, r2, "nonlinear B")
 

@@ -67,7 +67,8 @@ def figure_mesh(tagged_mesh, section, zoom=False):
 
 
 def execute(study, out, args):
-    section = section_of(study, eccentricity=getattr(args, "eccentricity_mm", 0.0) * 1e-3)
+    section = section_of(study, eccentricity=getattr(args, "eccentricity_mm", 0.0) * 1e-3,
+                         label="--eccentricity-mm")
     from geometry import mesh_section
     tagged = mesh_section(section, spacing_of(study, bool(getattr(args, "quick", False))))
     write_mesh(out / "mesh.vtu", tagged)

@@ -12,6 +12,7 @@ import hashlib
 import importlib
 import json
 import logging
+import shutil
 import time
 
 from mrcal.output import write_json
@@ -89,6 +90,8 @@ def _finished(folder, key):
 
 def _run_stage(stage, study, out, args, key):
     folder = out / stage.name
+    if (folder / "stage.json").exists():  # a rerun: no file of the previous run may linger
+        shutil.rmtree(folder)
     folder.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     record = {"stage": stage.name, "inputs_hash": key}

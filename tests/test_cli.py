@@ -103,3 +103,10 @@ def test_python_dash_m_is_the_same_program():
                            "geometry.clearance_mm=-1"], capture_output=True, text=True)
     assert done.returncode == 2
     assert done.stderr.strip() == "mrcal: error: geometry.clearance_mm: must be positive, got -1"
+
+
+def test_an_output_folder_that_cannot_be_made_is_an_input_error(tmp_path, capsys):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    status, _, err = run(["campbell", "--out", str(blocker)], capsys)
+    assert status == 2 and err.startswith("mrcal: error: --out") and "Traceback" not in err

@@ -55,13 +55,13 @@ def test_the_rotor_passes_a_forward_critical_speed_near_the_campbell_prediction(
 
 
 def test_2A_gives_a_smaller_peak_amplitude_and_a_larger_transmitted_force(numbers):
-    assert numbers["peak_amplitude_ratio_2A_to_1A"] < 1.0
-    assert numbers["peak_force_ratio_2A_to_1A"] > 1.0
+    assert numbers["peak_amplitude_ratio_high_to_low"] < 1.0
+    assert numbers["peak_force_ratio_high_to_low"] > 1.0
 
 
 def test_controlled_current_keeps_the_2A_peak_and_the_1A_force(numbers):
-    assert abs(numbers["peak_amplitude_ratio_controlled_to_2A"] - 1.0) < 0.15
-    assert numbers["force_difference_controlled_vs_1A_away"] < 0.10
+    assert abs(numbers["peak_amplitude_ratio_controlled_to_high"] - 1.0) < 0.15
+    assert numbers["force_difference_controlled_vs_low_away"] < 0.10
     assert numbers["samples_away_from_window"] > 1000   # both sides of the window are compared
 
 

@@ -43,3 +43,10 @@ def test_json_converts_numpy_and_writes_null_for_nan(tmp_path):
     path = output.write_json(tmp_path / "c.json", {"a": np.float64(1.5), "b": np.arange(2),
                                                    "c": float("nan")})
     assert json.loads(path.read_text()) == {"a": 1.5, "b": [0, 1], "c": None}
+
+
+def test_files_get_the_mode_of_an_ordinary_file_not_the_0600_of_a_temporary(tmp_path):
+    path = output.write_text(tmp_path / "d.txt", "x")
+    ordinary = tmp_path / "e.txt"
+    ordinary.write_text("x")  # what open() gives under the current umask
+    assert path.stat().st_mode & 0o777 == ordinary.stat().st_mode & 0o777

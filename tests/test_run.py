@@ -104,6 +104,15 @@ def _rerun(out, *extra):
     return status, {name for name, record in stages.items() if not record["reused"]}
 
 
+def test_a_rerun_stage_leaves_no_file_of_the_previous_run(quick_run, tmp_path):
+    out = _copy(quick_run, tmp_path)
+    (out / "simulate" / "stale_from_before.png").write_bytes(b"")
+    status, rerun = _rerun(out, "--set", "fluid.viscosity_Pa_s=0.35")
+    assert status == 0 and rerun == {"simulate"}
+    assert not (out / "simulate" / "stale_from_before.png").exists()
+    assert (out / "calibrate" / "calibration.json").exists()  # stages not rerun are untouched
+
+
 def test_resume_reruns_nothing_when_nothing_changed(quick_run, tmp_path):
     out = _copy(quick_run, tmp_path)
     before = (out / "simulate" / "case_1A.csv").stat().st_mtime_ns

@@ -6,8 +6,11 @@ the ``doc`` of the key. ``validate`` builds the rotor, the damper, the profiles 
 settings, so every cross-field check runs before a run-up starts.
 """
 
+import logging
+
 from dynamics import example
 from mrcal.config import Param
+from mrcal.errors import ConfigError
 from mrcal.units import from_si
 
 
@@ -17,6 +20,12 @@ def _from(table, name, unit, check=None, extra=""):
     default = from_si(entry.value, unit) if unit else entry.value
     return Param(default, unit, entry.reason + extra, source=entry.source, check=check)
 
+
+log = logging.getLogger("mrcal")
+
+# L / (2 R) above which the short-damper (Ocvirk) pressure is a poor approximation: the usual
+# limit of the short-bearing theory is L/D <= 0.5 (the example has 0.43)
+SHORT_DAMPER_LIMIT = 0.5
 
 _R, _D, _F, _S, _C = example.ROTOR, example.DAMPER, example.FLUID, example.SPEED, example.CURRENT
 
@@ -107,7 +116,55 @@ SECTIONS = {
 
 
 def validate(study):
-    """Build the rotor, damper, profiles and integrator settings (raises ConfigError)."""
+    """Check the cross-field limits, then build the rotor, damper, profiles and integrator
+    settings (raises ConfigError; warns through the "mrcal" logger on extrapolation)."""
     from mrcal.simulate import build_cases, build_law
 
+    _check_currents(study)
+    _check_film(study)
+    _warn_outside_assumptions(study)
     build_cases(study, build_law(study, None))
+
+
+def _refuse(study, section, name, problem):
+    raise ConfigError(f"{study.key(section, name)}: {problem}")
+
+
+def _check_currents(study):
+    """Low below high (two cases, two names), every current within the coil's maximum."""
+    c = study.si("current")
+    if not c["low"] < c["high"]:
+        _refuse(study, "current", "high", f"must exceed {study.key('current', 'low')} "
+                f"({c['low']:g} A), got {c['high']:g} A")
+    limit = study.si("geometry")["max_current"]
+    for name in ("low", "high", "control_currents", "table_currents"):
+        values = c[name] if isinstance(c[name], tuple) else (c[name],)
+        if max(values, default=0.0) > limit:
+            _refuse(study, "current", name, f"{max(values):g} A exceeds "
+                    f"{study.key('geometry', 'max_current')} = {limit:g} A")
+
+
+def _check_film(study):
+    """The thinnest film inside the clearance, the clearance inside the ring radius."""
+    d = study.si("damper")
+    if not d["min_film"] < d["clearance"]:
+        _refuse(study, "damper", "min_film", f"must be below {study.key('damper', 'clearance')} "
+                f"({d['clearance'] * 1e3:g} mm), got {d['min_film'] * 1e6:g} um")
+    if not d["clearance"] < d["radius"]:
+        _refuse(study, "damper", "clearance", f"must be below {study.key('damper', 'radius')} "
+                f"({d['radius'] * 1e3:g} mm), got {d['clearance'] * 1e3:g} mm")
+
+
+def _warn_outside_assumptions(study):
+    """Warn when the induction law is extrapolated or the damper is not short."""
+    d, sweep = study.si("damper"), study.si("sweep")
+    if not sweep["film_min"] <= d["clearance"] <= sweep["film_max"]:
+        log.warning("%s = %g mm lies outside the calibrated films [%g, %g] mm (%s, %s): the "
+                    "induction law is extrapolated", study.key("damper", "clearance"),
+                    d["clearance"] * 1e3, sweep["film_min"] * 1e3, sweep["film_max"] * 1e3,
+                    study.key("sweep", "film_min"), study.key("sweep", "film_max"))
+    ratio = d["length"] / (2.0 * d["radius"])
+    if ratio > SHORT_DAMPER_LIMIT:
+        log.warning("%s / (2 %s) = %.2f exceeds %g: the short-damper approximation of the "
+                    "film pressure is doubtful", study.key("damper", "length"),
+                    study.key("damper", "radius"), ratio, SHORT_DAMPER_LIMIT)

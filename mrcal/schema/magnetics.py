@@ -93,10 +93,14 @@ _SWEEP = {
 SECTIONS = {"geometry": _GEOMETRY, "materials": _MATERIALS, "mesh": _MESH, "sweep": _SWEEP}
 
 
-def section_of(study, eccentricity=0.0):
-    """The damper cross-section (geometry.DamperSection) of a study, in SI."""
+def section_of(study, eccentricity=0.0, label="eccentricity"):
+    """The damper cross-section (geometry.DamperSection) of a study, in SI.
+
+    ``label`` names the eccentricity (m) in error messages, e.g. the option it came from.
+    """
     from geometry import DamperSection
-    return study.build("geometry", DamperSection, eccentricity=eccentricity)
+    return study.build("geometry", DamperSection, labels={"eccentricity": label},
+                       eccentricity=eccentricity)
 
 
 def materials_of(study):
