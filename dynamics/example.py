@@ -150,9 +150,10 @@ ATOL = Value(1.0e-8, "absolute tolerance on the journal displacements (0.01 um: 
              "the peak orbit)", source="choice")
 RECORD = Value(5.0e-4, "time between recorded samples: 31 samples per revolution at "
                "400 rad/s", source="choice")
-MAX_RHS = Value(200_000, "budget of right-hand side evaluations per case (the example needs "
-                "about 7000): a run that crawls, as with the sticking pure Bingham film, stops "
-                "with an error after about two minutes instead", source="choice")
+MAX_RHS = Value(25_000, "budget of right-hand side evaluations per case: the example's cases "
+                "need 6700-7100 (3.5 times less; --quick about 1800), while a run that crawls, "
+                "as the sticking pure Bingham film does (about 2000 evaluations per second), "
+                "stops with an error after about 12 s instead of minutes", source="choice")
 MAX_STEP = Value(2.0e-3, "largest time step: an eighth of a revolution at 400 rad/s, so "
                  "the solver cannot stride over the film's changes", source="choice")
 

@@ -2,7 +2,8 @@
 
 The solver is one of scipy's step-by-step integrators, driven one accepted step at a time so that
 every recorded sample survives a failure: if the film closes, :class:`FilmContactError` carries
-the :class:`RunUpResult` up to the last accepted step in ``partial``. Stiff methods (Radau, BDF,
+the :class:`RunUpResult` up to the last accepted step in ``partial``, and so does
+:class:`IntegrationFailure` when the solver fails or stalls. Stiff methods (Radau, BDF,
 LSODA) get the Jacobian of :func:`dynamics.runup.jacobian`, one vectorised right-hand side call.
 """
 
@@ -24,6 +25,27 @@ _IMPLICIT = ("Radau", "BDF", "LSODA")
 # highest whirl frequency of interest, so a velocity error of atol * scale is a displacement
 # error of atol over one radian of whirl
 _RATE_SCALE = 1.0e3
+
+
+class IntegrationFailure(DynamicsError):
+    """The integration stopped before its end time for a numerical reason, not a bad input.
+
+    ``field`` stays None (the command line must not report a bad parameter); ``setting`` names
+    the :class:`IntegratorSettings` field to change, if one helps, and ``partial`` holds the
+    :class:`RunUpResult` up to the last accepted step (set by :class:`Integration`).
+    """
+
+    def __init__(self, setting, message, partial=None):
+        super().__init__(None, message)
+        self.setting = setting
+        self.partial = partial
+
+
+class SolverStalled(IntegrationFailure):
+    """The solver used up its budget of right-hand side evaluations (``setting`` "max_rhs")."""
+
+    def __init__(self, message, partial=None):
+        super().__init__("max_rhs", message, partial)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -147,29 +169,42 @@ class Integration:
         return self._solver.t
 
     def advance_to(self, t_stop):
-        """Integrate up to ``min(t_stop, t_end)`` s (the solver may step slightly past it)."""
+        """Integrate up to ``min(t_stop, t_end)`` s (the solver may step slightly past it).
+
+        Raises
+        ------
+        FilmContactError, IntegrationFailure
+            With the samples recorded so far in ``partial``.
+        """
         started = _time.perf_counter()
         try:
             while self._solver.status == "running" and self._solver.t < min(t_stop, self.t_end):
                 self._step()
-        except FilmContactError as error:
-            self._wall += _time.perf_counter() - started
-            error.partial = self.result(complete=False)
+        except (FilmContactError, IntegrationFailure) as error:
+            error.partial = self._partial(started)
             raise
+        except DynamicsError as error:  # the model met a non-finite state: not a bad input
+            raise IntegrationFailure(None, f"the state became invalid at t = "
+                                     f"{self._solver.t:.6g} s: {error}",
+                                     self._partial(started)) from error
         self._wall += _time.perf_counter() - started
+
+    def _partial(self, started):
+        self._wall += _time.perf_counter() - started
+        return self.result(complete=False)
 
     def _step(self):
         t_old = self._solver.t
         message = self._solver.step()
         self._counts["n_steps"] += 1
         if self._solver.status == "failed":
-            raise DynamicsError("method", f"the {self.settings.method} solver failed at "
-                                f"t = {t_old:.6g} s: {message}")
+            raise IntegrationFailure("method", f"the {self.settings.method} solver failed at "
+                                     f"t = {t_old:.6g} s: {message}")
         if self._solver.nfev > self.settings.max_rhs:
-            raise DynamicsError("max_rhs", f"more than {self.settings.max_rhs} right-hand side "
+            raise SolverStalled(f"more than max_rhs = {self.settings.max_rhs} right-hand side "
                                 f"evaluations by t = {t_old:.6g} s (step "
-                                f"{self._solver.step_size:.3g} s); a sticking (pure Bingham) "
-                                f"film does this: use the bilinear model, or raise the budget")
+                                f"{self._solver.step_size:.3g} s): a sticking (pure Bingham) "
+                                f"film makes the solver crawl")
         self._record(t_old)
         check_film(self.system, self._solver.t, self._solver.y)
 
@@ -202,6 +237,9 @@ def integrate(system, t_end, settings=None, state0=None):
     ------
     FilmContactError
         When the film closes; ``error.partial`` holds the result up to then.
+    IntegrationFailure
+        When the solver fails, stalls (:class:`SolverStalled`) or meets a non-finite state;
+        ``error.partial`` likewise.
     """
     run = Integration(system, settings or IntegratorSettings(), t_end, state0)
     run.advance_to(t_end)

@@ -47,18 +47,33 @@ class InductionLaw:
 
     @classmethod
     def from_json(cls, path):
-        """Read the top-level "X1" (A/T) and "X2" (A/(T m)) of a calibration.json."""
+        """Read the top-level "X1" (A/T) and "X2" (A/(T m)) of a calibration.json.
+
+        Raises
+        ------
+        DynamicsError
+            ``field`` "calibration", naming ``path``, when the file cannot be read, is not a JSON
+            object, or X1 or X2 is missing, not a number or out of range (X1 > 0, X2 >= 0,
+            finite).
+        """
         path = pathlib.Path(path)
         try:
             data = json.loads(path.read_text())
-        except (OSError, ValueError) as error:
+        except (OSError, ValueError) as error:  # missing, a directory, not UTF-8, malformed
             raise DynamicsError("calibration", f"cannot read {path}: {error}") from None
         if not isinstance(data, dict):
-            raise DynamicsError("calibration", f"{path}: expected a JSON object")
+            raise DynamicsError("calibration", f"{path}: expected a JSON object with X1 and X2, "
+                                f"got {type(data).__name__}")
         for name in ("X1", "X2"):
             if name not in data:
-                raise DynamicsError(name, f"missing in {path}")
-        return cls(X1=float(data["X1"]), X2=float(data["X2"]))
+                raise DynamicsError("calibration", f"{path}: {name} missing")
+            if isinstance(data[name], bool) or not isinstance(data[name], (int, float)):
+                raise DynamicsError("calibration", f"{path}: {name} must be a number, "
+                                    f"got {data[name]!r}")
+        try:
+            return cls(X1=float(data["X1"]), X2=float(data["X2"]))
+        except DynamicsError as error:
+            raise DynamicsError("calibration", f"{path}: {error}") from None
 
     def B(self, h, current):
         """Mean induction in the film, T.

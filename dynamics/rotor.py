@@ -44,8 +44,8 @@ class RigidRotor:
         Polar moment of inertia J_A about the spin axis, kg m^2.
     eccentricity : float
         Imbalance eccentricity e_T of the centre of gravity from the axis, m (>= 0).
-    support_positions : tuple of float
-        Axial positions x_i of the supports B1, B2, ... from the centre of gravity, m.
+    support_positions : tuple of float, length 2
+        Axial positions x_1, x_2 of the supports B1, B2 from the centre of gravity, m.
     cage_stiffness : tuple of float
         Radial stiffness k_i of each support's cage spring, N/m (one per support).
     """
@@ -66,7 +66,10 @@ class RigidRotor:
             raise DynamicsError("eccentricity", f"must be >= 0 m, got {self.eccentricity!r}")
         positions = tuple(float(x) for x in self.support_positions)
         stiffness = tuple(float(k) for k in self.cage_stiffness)
-        if len(positions) < 1 or len(stiffness) != len(positions):
+        if len(positions) != 2:  # the paper's rotor: B1 and B2 (one alone cannot hold a tilt)
+            raise DynamicsError("support_positions", f"needs the two supports B1, B2, got "
+                                f"{len(positions)} positions {positions} m")
+        if len(stiffness) != len(positions):
             raise DynamicsError("cage_stiffness", f"needs one value per support "
                                 f"({len(positions)} positions), got {len(stiffness)}")
         if any(not (math.isfinite(k) and k >= 0) for k in stiffness):

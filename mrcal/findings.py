@@ -138,8 +138,9 @@ def _backward(out, case):
     window = 2 * np.pi / max(float(columns["omega_rad_per_s"].min()), 1e-9)
     forward, backward = whirl_components(columns, window)
     share = float(backward.max() / forward.max())
+    label = case.replace("A", " A")
     return [f"“The counter-rotating critical speed has no influence on the vibration” "
-            f"{_verdict(share < BACKWARD_SHARE)}: the backward whirl component of the {case} run-up "
+            f"{_verdict(share < BACKWARD_SHARE)}: the backward whirl component of the {label} run-up "
             f"never exceeds {100 * share:.2f} % of the largest forward one "
             f"(bound {100 * BACKWARD_SHARE:.0f} %)."]
 

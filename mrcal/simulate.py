@@ -2,8 +2,8 @@
 
 Writes one CSV per case (``case_<name>.csv``, SI columns), ``summary.json`` (peak amplitude and
 its speed, peak transmitted force, critical speeds, the paper's findings) and figures like the
-paper's figures 11, 13-18 plus an overlay of the cases. If the film closes, the samples computed
-so far are written and the command stops with exit status 1.
+paper's figures 11, 13-18 plus an overlay of the cases. If the film closes or the solver stalls
+or fails, the samples computed so far are written and the command stops with exit status 1.
 """
 
 import dataclasses
@@ -16,16 +16,16 @@ import numpy as np
 from dynamics import example
 from dynamics.campbell import campbell, locked_campbell
 from dynamics.damper import ShortMRDamper
-from dynamics.errors import DynamicsError, FilmContactError
-from dynamics.integrate import Integration, IntegratorSettings, outputs
+from dynamics.errors import FilmContactError
+from dynamics.integrate import Integration, IntegrationFailure, IntegratorSettings, outputs
 from dynamics.law import InductionLaw
 from dynamics.profiles import (ConstantCurrent, ConstantSpeed, CurrentVsSpeed, CurrentVsTime,
                                SineRamp, SpeedTable)
 from dynamics.rotor import RigidRotor
 from dynamics.runup import RunUp
-from mrcal.errors import ConfigError
-from mrcal.output import save_figure, write_csv, write_json
+from mrcal.output import write_csv, write_json
 from mrcal.progress import progress
+from mrcal.simulate_figures import draw_figures
 
 log = logging.getLogger("mrcal")
 
@@ -48,17 +48,9 @@ def add_arguments(parser):
 # --------------------------------------------------------------------------- building
 
 
-def _build(study, section, cls, names=None, **values):
-    """``cls(**values)``, mapping an error's ``field`` (via ``names``) onto a configuration key."""
-    try:
-        return cls(**values)
-    except ValueError as error:
-        field = getattr(error, "field", None)
-        if field is None:
-            raise
-        name = (names or {}).get(field, field)
-        key = study.key(section, name) if name in study.schema[section] else f"{section}.{name}"
-        raise ConfigError(f"{key}: {getattr(error, 'message', error)}") from error
+def _labels(study, section, **names):
+    """``{dataclass field: configuration key}`` for fields named unlike their schema param."""
+    return {field: study.key(section, name) for field, name in names.items()}
 
 
 def build_law(study, calibration=None):
@@ -74,33 +66,35 @@ def build_speed(study, time_scale=1.0):
     s = study.si("speed")
     end = s["end_time"] * time_scale
     if s["profile"] == "constant":
-        return _build(study, "speed", ConstantSpeed, {"omega": "omega_start"},
-                      omega=s["omega_start"]), end
+        return study.build("speed", ConstantSpeed, _labels(study, "speed", omega="omega_start"),
+                           omega=s["omega_start"]), end
     if s["profile"] == "table":
         times = tuple(t * time_scale for t in s["table_times"])
-        return _build(study, "speed", SpeedTable, {"speed_table": "table_times"},
-                      times=times, omegas=s["table_speeds"]), end
-    return _build(study, "speed", SineRamp, omega_start=s["omega_start"],
-                  omega_end=s["omega_end"], ramp_start=s["ramp_start"] * time_scale,
-                  ramp_duration=s["ramp_duration"] * time_scale), end
+        return study.build("speed", SpeedTable,
+                           _labels(study, "speed", speed_table="table_times"),
+                           times=times, omegas=s["table_speeds"]), end
+    return study.build("speed", SineRamp, ramp_start=s["ramp_start"] * time_scale,
+                       ramp_duration=s["ramp_duration"] * time_scale), end
 
 
 def build_currents(study, time_scale=1.0):
     """``{case name: current profile}`` of the cases [current] asks for."""
     c = study.si("current")
     low, high = c["low"], c["high"]
+
+    def constant(name):
+        return study.build("current", ConstantCurrent, _labels(study, "current", current=name),
+                           current=c[name])
+
     cases = {
-        f"{low:g}A": lambda: _build(study, "current", ConstantCurrent, {"current": "low"},
-                                    current=low),
-        f"{high:g}A": lambda: _build(study, "current", ConstantCurrent, {"current": "high"},
-                                     current=high),
-        "controlled": lambda: _build(study, "current", CurrentVsSpeed,
-                                     {"current_table": "control_speeds"},
-                                     speeds=c["control_speeds"], currents=c["control_currents"]),
-        "time_table": lambda: _build(study, "current", CurrentVsTime,
-                                     {"current_table": "table_times"},
-                                     times=tuple(t * time_scale for t in c["table_times"]),
-                                     currents=c["table_currents"]),
+        f"{low:g}A": lambda: constant("low"),
+        f"{high:g}A": lambda: constant("high"),
+        "controlled": lambda: study.build(
+            "current", CurrentVsSpeed, _labels(study, "current", current_table="control_speeds"),
+            speeds=c["control_speeds"], currents=c["control_currents"]),
+        "time_table": lambda: study.build(
+            "current", CurrentVsTime, _labels(study, "current", current_table="table_times"),
+            times=tuple(t * time_scale for t in c["table_times"]), currents=c["table_currents"]),
     }
     wanted = {"paper": (f"{low:g}A", f"{high:g}A", "controlled"), "low": (f"{low:g}A",),
               "high": (f"{high:g}A",), "controlled": ("controlled",),
@@ -130,9 +124,6 @@ def build_cases(study, law, quick=False):
     damper = study.build("damper", ShortMRDamper, viscosity=fluid["viscosity"],
                          k_tau=fluid["k_tau"], law=law)
     rotor = study.build("rotor", RigidRotor)
-    if rotor.n_supports != 2:
-        raise ConfigError(f"{study.key('rotor', 'support_positions')}: the run-up model has the "
-                          f"two supports B1, B2; got {rotor.n_supports} positions")
     speed, end_time = build_speed(study, scale)
     settings = study.build("integrator", IntegratorSettings)
     s = study.si("speed")
@@ -184,15 +175,12 @@ def execute(study, out, args):
     for name, current in setup.currents.items():
         system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
                        setup.min_film)
+        log.info("case %s: integrating %.3g s of run-up", name, setup.end_time)
         try:
             result = run_case(setup, system, name)
-        except FilmContactError as error:
-            raise _saved_partial(out, summary, name, system, error) from error
-        except DynamicsError as error:  # the solver gave up: name the integrator key
-            if error.field not in study.schema["integrator"]:
-                raise
-            raise ConfigError(f"{study.key('integrator', error.field)}: case {name}: "
-                              f"{error.message}") from error
+        except (FilmContactError, IntegrationFailure) as error:
+            raise _saved_partial(out, summary, name, system, error,
+                                  _explained(study, error)) from error
         columns[name] = outputs(system, result)
         write_csv(out / f"case_{name}.csv", columns[name])
         summary["cases"][name] = case_summary(columns[name], result)
@@ -204,16 +192,38 @@ def execute(study, out, args):
     summary.update(_findings(study, setup, columns, summary))
     write_json(out / "summary.json", summary)
     if study.si("outputs")["figures"]:
-        draw_figures(out, setup, columns, summary, dpi=int(study.si("outputs")["dpi"]))
+        draw_figures(out, columns, summary["critical_speeds"],
+                     dpi=int(study.si("outputs")["dpi"]))
     return {"cases": {n: {k: v for k, v in c.items() if k.startswith("peak")}
                       for n, c in summary["cases"].items()},
             "critical_speeds": summary["critical_speeds"], **{
                 k: summary[k] for k in ("findings", "findings_hold") if k in summary}}
 
 
-def _saved_partial(out, summary, name, system, error):
-    """Write the samples of a case stopped by film contact and the summary so far; returns the
-    error to raise, its message saying where the partial results are."""
+class CaseStopped(RuntimeError):
+    """A case stopped before its end time (film contact, a stalled or failed solver): a failed
+    computation, not a bad input (no ``field``); ``partial`` holds the samples so far."""
+
+    def __init__(self, message, partial):
+        super().__init__(message)
+        self.partial = partial
+
+
+def _explained(study, error):
+    """The message of a stopped case, naming the integrator key to change if one helps."""
+    setting = getattr(error, "setting", None)
+    if setting is None:
+        return str(error)
+    key = study.key("integrator", setting)
+    if setting == "max_rhs" and study.si("damper")["model"] == "bingham":
+        return (f'{key}: {error}; set {study.key("damper", "model")} = "bilinear" (the '
+                f"regularised film) or raise {key}")
+    return f"{key}: {error}"
+
+
+def _saved_partial(out, summary, name, system, error, message):
+    """Write the samples of a stopped case and the summary so far; returns the
+    :class:`CaseStopped` to raise, its message saying where the partial results are."""
     partial = error.partial
     path = out / f"case_{name}.csv"
     if partial is not None and partial.time.size:
@@ -221,11 +231,11 @@ def _saved_partial(out, summary, name, system, error):
         write_csv(path, columns)
         summary["cases"][name] = case_summary(columns, partial)
     summary["cases"][name] = {**summary["cases"].get(name, {}), "complete": False,
-                              "error": str(error)}
+                              "error": message}
     write_json(out / "summary.json", summary)
     reached = partial.time[-1] if partial is not None and partial.time.size else 0.0
-    return FilmContactError(f"case {name}: {error}; the run stopped at t = {reached:.4g} s, "
-                            f"samples so far written to {path}", partial=partial)
+    return CaseStopped(f"case {name}: {message}; the run stopped at t = {reached:.4g} s, "
+                       f"samples so far written to {path}", partial)
 
 
 def _findings(study, setup, columns, summary):
@@ -237,63 +247,3 @@ def _findings(study, setup, columns, summary):
                                setup.speed, summary["critical_speeds"]["forward_rad_per_s"],
                                c["low"])
     return {"findings": numbers, "findings_hold": example.findings_hold(numbers)}
-
-
-# --------------------------------------------------------------------------- figures
-
-
-def draw_figures(out, setup, columns, summary, dpi=130):
-    """The paper's figures 11, 13-18 for the cases run, and an overlay of all cases."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    first = next(iter(columns.values()))
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(first["time_s"], first["omega_rad_per_s"])
-    _label(ax, "time [s]", "speed omega [rad/s]", "Rotor speed (paper fig. 11)")
-    save_figure(fig, out / "speed.png", dpi=dpi)
-    for name, col in columns.items():
-        for key, ylabel, title, stem in (
-                ("y_m", "horizontal displacement y [um]", "Rotor centre, horizontal (figs. 13, 14, "
-                 "18)", "displacement"),
-                ("transmitted_force_y_B2_N", "force into the foundation at B2, y [N]",
-                 "Transmitted force at B2 (figs. 15, 16)", "transmitted_force_B2")):
-            fig, ax = plt.subplots(figsize=(7, 3.5))
-            scale = 1e6 if key == "y_m" else 1.0
-            ax.plot(col["time_s"], col[key] * scale, lw=0.5)
-            _label(ax, "time [s]", ylabel, f"{title}: {name}")
-            save_figure(fig, out / f"{stem}_{name}.png", dpi=dpi)
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    for name, col in columns.items():
-        ax.plot(col["omega_rad_per_s"], col["current_A"], label=name)
-    ax.legend()
-    _label(ax, "speed omega [rad/s]", "coil current [A]", "Current against speed (fig. 17)")
-    save_figure(fig, out / "current_vs_speed.png", dpi=dpi)
-    _overlay(plt, out, columns, summary["critical_speeds"], dpi)
-
-
-def _overlay(plt, out, columns, critical, dpi):
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for name, col in columns.items():
-        top.plot(col["omega_rad_per_s"], example.orbit_radius(col) * 1e6, lw=0.8, label=name)
-        bottom.plot(col["omega_rad_per_s"], example.transmitted_force(col), lw=0.8, label=name)
-    top_speed = max(col["omega_rad_per_s"].max() for col in columns.values())
-    for axis in (top, bottom):
-        for key, style in (("forward_rad_per_s", "k--"), ("backward_rad_per_s", "k:")):
-            for w in (w for w in critical[key] if w <= top_speed):
-                axis.axvline(w, color=style[0], ls=style[1:], lw=0.6)
-    top.legend()
-    _label(top, "", "orbit radius of the rotor centre [um]",
-           "All cases (dashed: forward, dotted: backward critical speeds)")
-    _label(bottom, "speed omega [rad/s]", "largest transmitted force [N]", "")
-    save_figure(fig, out / "overlay.png", dpi=dpi)
-
-
-def _label(ax, xlabel, ylabel, title):
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    if title:
-        ax.set_title(title, fontsize=10)
-    ax.grid(alpha=0.3)

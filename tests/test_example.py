@@ -54,6 +54,16 @@ def test_the_rotor_passes_a_forward_critical_speed_near_the_campbell_prediction(
     assert ramp.omega_start < numbers["resonance_speed_rad_per_s"] < ramp.omega_end
 
 
+def test_the_peak_speed_criterion_is_reported_beside_the_phase_criterion(cases, numbers):
+    # the largest 1 A orbit comes after the critical speed (damping and the sweep rate push it
+    # up, 234 against 198 rad/s): reported, not required within 10 %
+    peak_speed = example.peak(cases["1A"])["peak_amplitude_speed_rad_per_s"]
+    assert numbers["peak_amplitude_speed_low_rad_per_s"] == peak_speed
+    critical = numbers["nearest_forward_critical_rad_per_s"]
+    assert numbers["peak_vs_campbell"] == pytest.approx(abs(peak_speed - critical) / critical)
+    assert critical < peak_speed < example.speed_example().omega_end
+
+
 def test_2A_gives_a_smaller_peak_amplitude_and_a_larger_transmitted_force(numbers):
     assert numbers["peak_amplitude_ratio_high_to_low"] < 1.0
     assert numbers["peak_force_ratio_high_to_low"] > 1.0

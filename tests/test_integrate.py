@@ -47,10 +47,11 @@ def test_linear_dampers_reproduce_the_closed_form_unbalance_response(omega):
     expected = steady_response(ROTOR, DAMPING, omega)
     for i in range(4):
         measured = fitted_response(res.time[late], res.state[i, late], omega)
-        # amplitude and phase within 1 % (issue); the integrator is at rtol 1e-8, so the
-        # remaining error is the left-over transient, ~1e-5
-        assert abs(measured) == pytest.approx(abs(expected[i]), rel=1e-2)
-        assert np.angle(measured / expected[i]) == pytest.approx(0.0, abs=1e-2)
+        # the issue asks for 1 %; at rtol 1e-9, atol 1e-12 m the measured relative amplitude
+        # and phase (rad) errors are below 5e-9 (integration error plus the left-over start
+        # transient), so 1e-6 keeps a 200-fold margin and still catches a wrong term
+        assert abs(measured) == pytest.approx(abs(expected[i]), rel=1e-6)
+        assert np.angle(measured / expected[i]) == pytest.approx(0.0, abs=1e-6)
 
 
 def test_symmetric_rotor_matches_the_single_degree_of_freedom_formula():
@@ -64,8 +65,9 @@ def test_symmetric_rotor_matches_the_single_degree_of_freedom_formula():
     amplitude = m * e * omega**2 / np.hypot(2 * k - m * omega**2, 2 * c * omega)
     lag = np.arctan2(2 * c * omega, 2 * k - m * omega**2)
     measured = fitted_response(res.time[late], res.state[0, late], omega)
-    assert abs(measured) == pytest.approx(amplitude, rel=1e-2)
-    assert -np.angle(measured) == pytest.approx(lag, abs=1e-2)
+    # measured errors below 1e-9 (as above): 1e-6 with margin
+    assert abs(measured) == pytest.approx(amplitude, rel=1e-6)
+    assert -np.angle(measured) == pytest.approx(lag, abs=1e-6)
 
 
 def test_recording_and_output_columns():

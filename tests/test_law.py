@@ -30,17 +30,31 @@ def test_from_json_reads_top_level_si_constants(tmp_path):
     assert InductionLaw.from_json(path) == InductionLaw(X1=0.4, X2=700.0)
 
 
-@pytest.mark.parametrize("content, field", [({"X1": 0.4}, "X2"), ({"X2": 1.0}, "X1"),
-                                            ({"X1": -1.0, "X2": 1.0}, "X1"),
-                                            ({"X1": 1.0, "X2": float("nan")}, "X2")])
-def test_from_json_rejects_missing_or_bad_constants(tmp_path, content, field):
+@pytest.mark.parametrize("content, problem", [
+    ({"X1": 0.4}, "X2 missing"), ({"X2": 1.0}, "X1 missing"),
+    ({"X1": "a", "X2": 1.0}, "X1 must be a number"), ({"X1": 1.0, "X2": True}, "X2 must be"),
+    ({"X1": 1.0, "X2": None}, "X2 must be"), ([1], "expected a JSON object"),
+    ({"X1": -1.0, "X2": 1.0}, "X1: must be positive"),
+    ({"X1": 1.0, "X2": float("nan")}, "X2: must be a finite number")])
+def test_from_json_rejects_missing_or_bad_constants(tmp_path, content, problem):
     path = tmp_path / "calibration.json"
     path.write_text(json.dumps(content))
     with pytest.raises(DynamicsError) as error:
         InductionLaw.from_json(path)
-    assert error.value.field == field
+    assert error.value.field == "calibration"
+    assert str(path) in str(error.value) and problem in str(error.value)
 
 
-def test_from_json_names_an_unreadable_file(tmp_path):
-    with pytest.raises(DynamicsError, match="cannot read"):
-        InductionLaw.from_json(tmp_path / "missing.json")
+@pytest.mark.parametrize("make", [lambda d: d / "missing.json", lambda d: d,
+                                  lambda d: _written(d / "bad.json", "{X1: 1"),
+                                  lambda d: _written(d / "binary.json", b"\xff\xfe{")])
+def test_from_json_names_an_unreadable_file(tmp_path, make):
+    path = make(tmp_path)   # missing, a directory, malformed JSON, not UTF-8
+    with pytest.raises(DynamicsError, match="cannot read") as error:
+        InductionLaw.from_json(path)
+    assert error.value.field == "calibration" and str(path) in str(error.value)
+
+
+def _written(path, content):
+    (path.write_bytes if isinstance(content, bytes) else path.write_text)(content)
+    return path

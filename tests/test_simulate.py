@@ -1,10 +1,17 @@
 """``mrcal simulate`` and ``mrcal campbell`` end to end (quick run-ups on tmp_path)."""
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 
+from dynamics import example
+from dynamics.errors import DynamicsError
+from dynamics.integrate import IntegrationFailure, IntegratorSettings, integrate
+from dynamics.linear_damper import LinearDamper
+from dynamics.profiles import ConstantCurrent, ConstantSpeed
+from dynamics.runup import RunUp
 from mrcal.cli import main
 from mrcal.output import read_csv
 
@@ -98,10 +105,38 @@ def test_campbell_writes_the_diagram(tmp_path):
     assert (tmp_path / "campbell.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def test_a_crawling_run_stops_with_the_integrator_key(tmp_path, capsys):
-    # the pure Bingham film sticks from rest: the stiff solver crawls and hits the budget
+def test_a_crawling_run_is_a_failed_computation_naming_the_budget(tmp_path, capsys):
+    # the pure Bingham film sticks from rest: the stiff solver crawls and hits the budget; that
+    # is a failed run (exit 1, partial samples kept), not a bad input (exit 2)
     status = main(["simulate", "--quick", "-q", "--out", str(tmp_path), "--set",
                    "damper.model=bingham", "--set", "integrator.max_rhs=2000",
                    "--set", "current.cases=high"])
-    assert status == 2
-    assert "integrator.max_rhs" in capsys.readouterr().err
+    assert status == 1
+    message = capsys.readouterr().err
+    assert "integrator.max_rhs" in message and 'damper.model = "bilinear"' in message
+    assert "case_2A.csv" in message and len(message.strip().splitlines()) == 1
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert not summary["cases"]["2A"]["complete"]
+    assert summary["cases"]["2A"]["rhs_evaluations"] > 2000
+    assert read_csv(tmp_path / "case_2A.csv")["time_s"][-1] < 0.9
+
+
+@dataclasses.dataclass(frozen=True)
+class BreakingDamper(LinearDamper):
+    """A linear damper whose model refuses any journal displacement beyond 1 um, as the MR
+    damper refuses a non-finite state (a DynamicsError naming the coordinate)."""
+
+    def force(self, y, z, vy, vz, current=0.0):
+        if np.any(np.abs(y) > 1e-6):   # reached a little after the start from rest
+            raise DynamicsError("y", "must be finite, got nan (state 0)")
+        return super().force(y, z, vy, vz, current)
+
+
+def test_an_invalid_state_during_integration_is_not_a_bad_input():
+    rotor = example.rotor_example()
+    damper = BreakingDamper(1000.0)
+    system = RunUp(rotor, (damper, damper), ConstantSpeed(200.0), ConstantCurrent(0.0))
+    with pytest.raises(IntegrationFailure) as info:
+        integrate(system, 0.5, IntegratorSettings(method="RK45"))
+    assert info.value.field is None and "state became invalid" in str(info.value)
+    assert not info.value.partial.complete and info.value.partial.time[-1] < 0.5
