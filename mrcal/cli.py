@@ -135,8 +135,7 @@ def main(argv=None) -> int:
         if _is_input_error(error):
             print(f"mrcal: error: {error}", file=sys.stderr)
             return EXIT_INPUT
-        partial = getattr(error, "partial", None)
-        if partial is not None or getattr(error, "stage_failed", False):
+        if hasattr(error, "partial"):  # a computation that stopped; what it reached is saved
             print(f"mrcal: {error}", file=sys.stderr)
             return EXIT_FAILED
         raise

@@ -6,7 +6,3 @@ class ConfigError(ValueError):
 
     The message is one line and starts with the offending key, ``section.key_unit: problem``.
     """
-
-
-class StageError(RuntimeError):
-    """A stage of a run failed; its outputs before the failure are kept on disk."""

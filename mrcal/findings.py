@@ -4,21 +4,12 @@ Every sentence is computed from the files the stages wrote; nothing is written i
 conclusion whose stage did not run is reported as not checked.
 """
 
-import json
-
 import numpy as np
 
-from mrcal.output import read_csv
+from mrcal.output import read_csv, read_json
 
 TARGET_FIT = 0.20  # the issue's bound on |X - X_paper| / X_paper
 BACKWARD_SHARE = 0.10  # backward whirl below 10 % of forward: "no influence" of the backward critical
-
-
-def _json(path):
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
 
 
 def _verdict(flag):
@@ -51,21 +42,22 @@ def whirl_components(columns, window_s):
 def _magnetic(out):
     sentences = []
     induction = out / "calibrate" / "induction.csv"
-    if induction.exists():
-        spread = proportionality(read_csv(induction))
+    table = read_csv(induction) if induction.exists() else None
+    if table is not None:
+        spread = proportionality(table)
         sentences.append(
             f"“B proportional to I” holds by construction here, not as a finding: the "
             f"materials are linear, so one solve at 1 A is scaled to every current (B/I spread "
             f"{spread:.1e}); tests/test_fem.py checks this linearity against separate solves.")
-    calibration = _json(out / "calibrate" / "calibration.json")
-    if calibration:
+    calibration = read_json(out / "calibrate" / "calibration.json")
+    if calibration and table is not None:
         fit = calibration["fit"]["nonlinear"]
-        b_scale = fit["rms_residual"] / max(1e-300, _mean_b(out))
+        b_scale = fit["rms_residual"] / float(np.mean(table["B_mean_abs_T"]))
         sentences.append(
             f"“The law B = I/(X1 + X2 h) approximates the FEM induction with good accuracy” "
             f"{_verdict(fit['R2'] > 0.99)}: R² = {fit['R2']:.6f}, rms residual "
             f"{fit['rms_residual']:.2e} T ({100 * b_scale:.2f} % of the mean induction).")
-    compare = _json(out / "compare" / "compare.json")
+    compare = read_json(out / "compare" / "compare.json")
     if calibration and compare:
         x1 = calibration["X1"] / calibration["paper"]["X1_A_per_T"] - 1
         x2 = calibration["X2"] / calibration["paper"]["X2_A_per_T_m"] - 1
@@ -79,13 +71,8 @@ def _magnetic(out):
     return sentences
 
 
-def _mean_b(out):
-    table = read_csv(out / "calibrate" / "induction.csv")
-    return float(np.mean(table["B_mean_abs_T"]))
-
-
 def _campbell(out, speed_range):
-    critical = _json(out / "campbell" / "critical_speeds.json")
+    critical = read_json(out / "campbell" / "critical_speeds.json")
     if not critical or speed_range is None:
         return []
     low, high = speed_range
@@ -100,7 +87,7 @@ def _campbell(out, speed_range):
 
 
 def _runup(out):
-    summary = _json(out / "simulate" / "summary.json")
+    summary = read_json(out / "simulate" / "summary.json")
     if not summary or "findings" not in summary:
         return []
     numbers, holds = summary["findings"], summary["findings_hold"]

@@ -90,6 +90,14 @@ def write_csv(path, columns):
     return write_text(path, buffer.getvalue())
 
 
+def read_json(path):
+    """The JSON content of ``path``, or None when the file is missing or not JSON."""
+    try:
+        return json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
 def read_csv(path):
     """Read a CSV written by :func:`write_csv` into ``{name: array}`` (numbers where possible)."""
     with open(path, newline="", encoding="utf-8") as handle:

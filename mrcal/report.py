@@ -5,7 +5,6 @@ stages wrote; the findings paragraph is generated from those numbers.
 """
 
 import datetime
-import json
 import logging
 
 import numpy as np
@@ -13,7 +12,7 @@ import numpy as np
 from mrcal import __version__
 from mrcal.document import Figure, Heading, Paragraph, Table, to_html, to_markdown
 from mrcal.findings import findings
-from mrcal.output import read_csv, write_text
+from mrcal.output import read_csv, read_json, write_text
 
 log = logging.getLogger("mrcal")
 
@@ -46,13 +45,6 @@ CAPTIONS = {
         "current_vs_speed.png": "Coil current against speed of each case (paper fig. 17).",
     },
 }
-
-
-def _load_json(path):
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
 
 
 def _figures(folder, captions):
@@ -124,7 +116,7 @@ def _induction_table(folder):
 
 def _magnetic_blocks(out):
     blocks = [Heading("Mesh")]
-    mesh = _load_json(out / "mesh" / "mesh.json")
+    mesh = read_json(out / "mesh" / "mesh.json")
     if mesh:
         blocks.append(Paragraph(
             f"{mesh['elements']} P2 triangles, {mesh['nodes']} vertices, {mesh['dofs_P2']} "
@@ -135,13 +127,13 @@ def _magnetic_blocks(out):
     blocks.append(Heading("Magnetic field"))
     blocks += [figures.pop(n) for n in list(figures) if n.startswith("flux_")]
     blocks.append(Heading("B(h) table"))
-    calibration = _load_json(folder / "calibration.json")
+    calibration = read_json(folder / "calibration.json")
     if calibration:
         blocks.append(Paragraph(f"Averaging: {calibration.get('averaging', '?')}."))
     blocks += _induction_table(folder)
     blocks += [figures.pop(n) for n in list(figures) if n.startswith("fig8")]
     blocks.append(Heading("Fit against the paper"))
-    compare = _load_json(out / "compare" / "compare.json")
+    compare = read_json(out / "compare" / "compare.json")
     if compare:
         rows = tuple((r["quantity"], r["unit"], f"{r['fitted']:.4f}", f"{r['paper']:.4f}",
                       f"{100 * r['relative_difference']:+.1f} %") for r in compare["rows"])
@@ -168,12 +160,12 @@ def _fit_statistics(calibration):
 
 def _dynamics_blocks(out):
     blocks = [Heading("Campbell diagram")]
-    campbell = _load_json(out / "campbell" / "critical_speeds.json")
+    campbell = read_json(out / "campbell" / "critical_speeds.json")
     if campbell:
         blocks.append(Paragraph(_critical_text(campbell)))
     blocks += _figures(out / "campbell", CAPTIONS["campbell"])
     blocks.append(Heading("Run-up"))
-    summary = _load_json(out / "simulate" / "summary.json")
+    summary = read_json(out / "simulate" / "summary.json")
     if summary:
         blocks.append(_peak_table(summary))
     blocks += _figures(out / "simulate", CAPTIONS["simulate"])

@@ -15,7 +15,7 @@ import logging
 import shutil
 import time
 
-from mrcal.output import write_json
+from mrcal.output import read_json, write_json
 from mrcal.provenance import write_run_info
 
 log = logging.getLogger("mrcal")
@@ -79,10 +79,7 @@ def _stage_args(stage, args, out):
 
 def _finished(folder, key):
     """The stage record in ``folder`` when it finished with input hash ``key``, else None."""
-    try:
-        record = json.loads((folder / "stage.json").read_text())
-    except (OSError, ValueError):
-        return None
+    record = read_json(folder / "stage.json") or {}
     if record.get("status") == "done" and record.get("inputs_hash") == key:
         return record
     return None
