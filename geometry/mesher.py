@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from geometry.errors import GeometryError
-from geometry.regions import AIR, FILM_BOTTOM, FILM_TOP
+from geometry.regions import AIR, BUILT_IN, FILM_BOTTOM, FILM_TOP, RegionTable
 
 _TOL = 1e-12
 
@@ -66,11 +66,19 @@ class TaggedMesh:
         Node indices, counter-clockwise.
     tags : ndarray of int, shape (n_triangles,)
         Region tag of each triangle (geometry.regions).
+    regions : geometry.regions.RegionTable
+        What each tag is: name, material, coil sign and turns, film normal. Default: the
+        built-in section's table (geometry.regions.BUILT_IN).
+    far_boundary : ndarray of int, shape (2, n_edges), or None
+        Vertex pairs of the edges where A = 0 (the far boundary). None: every edge that belongs
+        to one triangle only.
     """
 
     points: np.ndarray
     triangles: np.ndarray
     tags: np.ndarray
+    regions: RegionTable = BUILT_IN
+    far_boundary: np.ndarray | None = None
 
     @property
     def n_elements(self):
