@@ -27,8 +27,8 @@ def film_means(bx, by, measure, tags, films=FILM_OUTWARD):
     measure : ndarray, shape (n_elements, n_quadrature_points)
         Quadrature weights times the Jacobian, m^2.
     tags : ndarray of int, shape (n_elements,)
-    films : mapping of int to float
-        Film tag -> y component of its outward (radial) normal.
+    films : mapping of int to float or to (float, float)
+        Film tag -> its outward unit normal (n_x, n_y), or the y component alone (n_x = 0).
 
     Returns
     -------
@@ -37,10 +37,12 @@ def film_means(bx, by, measure, tags, films=FILM_OUTWARD):
     """
     means = {}
     for tag, outward in films.items():
+        nx, ny = (0.0, outward) if np.isscalar(outward) else outward
         cells = tags == tag
         area = measure[cells].sum()
+        normal = by[cells] * ny if nx == 0 else bx[cells] * nx + by[cells] * ny
         means[tag] = (float(np.sum(np.hypot(bx, by)[cells] * measure[cells]) / area),
-                      float(np.sum(outward * by[cells] * measure[cells]) / area))
+                      float(np.sum(normal * measure[cells]) / area))
     return means
 
 

@@ -20,7 +20,7 @@ from fem.materials import current_density, material_groups, region_materials, re
 from fem.newton import NewtonSettings, solve_nonlinear
 from fem.p2_space import P2Space
 from fem.system import InteriorSystem
-from geometry.regions import FILM_OUTWARD, MATERIAL
+from geometry.regions import BUILT_IN, RegionTable
 
 
 def p2_basis(tagged_mesh):
@@ -62,6 +62,8 @@ class FieldSolution:
         Newton iterations (0 for a direct linear solve or a scaled one).
     residuals : tuple of float
         Relative residual before each Newton step and after the last one (empty when linear).
+    regions : geometry.regions.RegionTable
+        What each tag is (the mesh's table).
     """
 
     current: float
@@ -73,6 +75,7 @@ class FieldSolution:
     tags: np.ndarray
     iterations: int = 0
     residuals: tuple = ()
+    regions: RegionTable = BUILT_IN
 
     @property
     def n_dofs(self):
@@ -88,16 +91,21 @@ class FieldSolution:
         """Mean |B| per element, T, shape (n_elements,)."""
         return element_mean_induction(self.bx, self.by, self.measure)
 
-    def film_means(self, films=FILM_OUTWARD):
-        """tag -> (mean |B|, mean outward normal B) over each film, T; see fem.induction."""
+    def film_means(self, films=None):
+        """tag -> (mean |B|, mean outward normal B) over each film, T; see fem.induction.
+
+        ``films`` (tag -> outward normal) defaults to the films of the mesh's region table.
+        """
+        films = self.regions.films() if films is None else films
         return film_means(self.bx, self.by, self.measure, self.tags, films)
 
     def peak_induction(self):
         """Largest |B| at the quadrature points per region tag, T."""
         return peak_induction(self.bx, self.by, self.tags)
 
-    def peak_by_material(self, regions=MATERIAL):
-        """Largest |B| per material name of ``regions`` (tag -> name), T."""
+    def peak_by_material(self, regions=None):
+        """Largest |B| per material name of ``regions`` (tag -> name; default the mesh's), T."""
+        regions = self.regions.materials() if regions is None else regions
         peaks = {}
         for tag, b in self.peak_induction().items():
             name = regions.get(tag, "air")
@@ -129,7 +137,7 @@ class MagnetostaticProblem:
     system : fem.system.InteriorSystem, optional
         Pattern and ordering of another mesh of the same topology, reused when it fits.
     signs : mapping of int to float, optional
-        Current direction per coil tag; default geometry.regions.COIL_CURRENT_SIGN.
+        Current direction per coil tag; default the coils of the mesh's region table.
     newton : fem.newton.NewtonSettings, optional
         Stopping rule of Newton's method (saturating materials only).
     position : str, optional
@@ -150,12 +158,17 @@ class MagnetostaticProblem:
         self.quadrature = Quadrature.of_space(tagged_mesh.points, space)
         self._vertex_dofs = np.arange(space.n_vertices)
         self.tags = tagged_mesh.tags
-        self.materials = material_groups(self.tags, region_materials(materials))
+        self.regions = tagged_mesh.regions
+        self.materials = material_groups(
+            self.tags, region_materials(materials, self.regions.materials()))
         self.is_linear = all(m.is_linear for m, _ in self.materials)
         self.solver = solver
         self.measure = self.formulation.measure(self.quadrature)
-        self._unit_load = self.formulation.load(
-            self.quadrature, current_density(self.tags, density_per_ampere, 1.0, signs))
+        signs = self.regions.coil_signs() if signs is None else signs
+        turns = {t: r.turns for t, r in self.regions.regions.items()
+                 if r.is_coil and r.turns is not None}
+        self._unit_load = self.formulation.load(self.quadrature, current_density(
+            self.tags, density_per_ampere, 1.0, signs, turns, self.measure.sum(axis=1)))
         self._linear_stiffness = None
         if self.is_linear:
             nu, _ = reluctivity(self.materials, np.zeros_like(self.measure))
@@ -197,7 +210,7 @@ class MagnetostaticProblem:
         """FieldSolution of the potential ``a`` (Wb/m) at ``current`` (A)."""
         bx, by = self.formulation.flux_density(self.quadrature, a)
         return FieldSolution(float(current), a, a[self._vertex_dofs], bx, by,
-                             self.measure, self.tags, iterations, tuple(residuals))
+                             self.measure, self.tags, iterations, tuple(residuals), self.regions)
 
     def solve_linear(self, current):
         """Direct solve with the linear materials' stiffness."""

@@ -170,21 +170,31 @@ def energy_density(groups, b2):
     return w
 
 
-def current_density(tags, density_per_ampere, current=1.0, signs=None):
+def current_density(tags, density_per_ampere, current=1.0, signs=None, turns=None,
+                    element_areas=None):
     """Axial current density J_z per element, A/m^2; a P0 field.
 
     Parameters
     ----------
     tags : ndarray of int, shape (n_elements,)
     density_per_ampere : float
-        Coil current density at 1 A, A/m^2.
+        Coil current density at 1 A, A/m^2 (coils without their own turns).
     current : float
         Coil current, A.
     signs : mapping of int to float, optional
         Current direction per coil tag; default geometry.regions.COIL_CURRENT_SIGN.
+    turns : mapping of int to float, optional
+        Turns of the coil tags that have their own (a user's drawing): their density is
+        turns / area of the region, the current being carried by every turn in series.
+    element_areas : ndarray, shape (n_elements,), optional
+        Element areas, m^2 (needed with ``turns``).
     """
     signs = COIL_CURRENT_SIGN if signs is None else signs
+    turns = turns or {}
     j = np.zeros(len(tags))
     for tag, sign in signs.items():
-        j[tags == tag] = sign * density_per_ampere * current
+        cells = tags == tag
+        density = (turns[tag] / element_areas[cells].sum() if tag in turns
+                   else density_per_ampere)
+        j[cells] = sign * density * current
     return j

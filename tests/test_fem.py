@@ -251,3 +251,26 @@ def test_refined_meshes_change_the_film_induction_by_less_than_half_a_percent(re
             assert np.all(np.abs(b[1:] / b[0] - 1) < 5e-3)
             order = np.log2(abs(b[1] - b[0]) / abs(b[2] - b[1]))
             assert 0.5 < order < 4.0, order
+
+
+def test_a_region_table_with_turns_and_tilted_normals_gives_the_built_in_field():
+    """The region-table seam of user drawings: coils given by their turns (J = N I / area of
+    the region on the mesh) and films by a normal vector give the built-in section's film means.
+    The rectangles' mesh areas equal turns / density to rounding, so 1e-12 relative holds."""
+    section = section_example(0.5e-3)
+    mesh = mesh_section(section, MeshSpacing(resolution=0.5))
+    base = solve_section(mesh, Materials(), section.current_density_per_ampere).film_means()
+    table = R.RegionTable({tag: dataclasses.replace(
+        region, turns=section.turns if region.is_coil else None)
+        for tag, region in R.BUILT_IN.regions.items()})
+    drawn = dataclasses.replace(mesh, regions=table)
+    # the density argument is ignored for coils with their own turns: a wrong one must not matter
+    field = solve_section(drawn, Materials(), 123.0)
+    for tag, (b, bn) in field.film_means().items():
+        assert b == pytest.approx(base[tag][0], rel=1e-12)
+        assert bn == pytest.approx(base[tag][1], rel=1e-12)
+    # a normal at 90 degrees to the radial one sees the axial component instead
+    axial = field.film_means({R.FILM_TOP: (1.0, 0.0)})[R.FILM_TOP][1]
+    top = mesh.tags == R.FILM_TOP
+    expected = np.sum(field.bx[top] * field.measure[top]) / field.measure[top].sum()
+    assert axial == pytest.approx(expected, rel=1e-12)
