@@ -20,6 +20,7 @@ Parameter studies and the optimised schedule run on an executor (a process pool 
 
 from mrcal.config import Study
 from mrcal.errors import ConfigError
+from mrcal.stages.bearing import BearingMap, bearing_coefficients, ross_bearing
 from mrcal.stages.calibrate import CalibrateOptions, Calibration, calibrate
 from mrcal.stages.campbell import CampbellResult, campbell
 from mrcal.stages.compare import Comparison, compare
@@ -31,7 +32,7 @@ from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResul
 from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeOptions,
                                     ScheduleObjective, default_space, optimize)
 
-__all__ = ["CalibrateOptions", "Calibration", "CampbellResult", "Comparison", "ConfigError",
+__all__ = ["BearingMap", "bearing_coefficients", "ross_bearing", "CalibrateOptions", "Calibration", "CampbellResult", "Comparison", "ConfigError",
            "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions", "MeshResult",
            "OptimizationResult", "OptimizeOptions", "RunOptions", "RunStopped", "RunUpCase",
            "RunUps", "ScheduleObjective", "SimulateOptions", "Study", "StudyOptions",

@@ -23,7 +23,7 @@ log = logging.getLogger("mrcal")
 # check(study, options) (optional: every check before anything is written), execute(study, out,
 # options)
 SUBCOMMANDS = ("mesh", "calibrate", "compare", "campbell", "simulate", "run", "study",
-               "optimize")
+               "optimize", "bearing")
 
 EXIT_INPUT = 2  # bad input: configuration, options, non-physical values, unwritable outputs
 EXIT_FAILED = 1  # the computation itself stopped (e.g. film contact); partial results kept

@@ -35,6 +35,10 @@ PERTURBATION_FRACTION = 0.1   # velocity step / the smallest velocity at which t
                               # differences are exact there, and 10 x keeps the step inside
 
 
+DISPLACEMENT_STEP = 1e-4            # clearances: small against the distance to contact up to
+                                    # e/c = 0.999
+
+
 class OrbitCoefficients:
     """K_eq (N/m), C_eq (N s/m) of a circular centred orbit, and the forces they come from.
 
@@ -102,10 +106,11 @@ def orbit_coefficients(damper, radius, whirl, current, phases=ORBIT_PHASES):
 def perturbation_coefficients(damper, y, z, current, samples=256):
     """Small-perturbation stiffness and damping of the film at rest at (y, z).
 
-    Central differences of the damper's force (:meth:`ShortMRDamper.linearised`) with a
-    velocity step of PERTURBATION_FRACTION times the smallest velocity at which part of the film
-    yields or cavitates (below it the force is linear in the velocity, so the differences are
-    exact; the displacement step is immaterial: at rest the force is 0 at every position).
+    Central differences of the damper's force with a velocity step of PERTURBATION_FRACTION
+    times the smallest velocity at which part of the film yields or cavitates (below it the
+    force is linear in the velocity, so the differences are exact) and a displacement step of
+    DISPLACEMENT_STEP clearances (immaterial: at rest the force is 0 at every position, so K is
+    0; the difference checks that the film says so).
 
     Parameters
     ----------
@@ -135,9 +140,14 @@ def perturbation_coefficients(damper, y, z, current, samples=256):
         raise DynamicsError("rheology", "the Bingham film at rest is a rigid plug with a "
                             "set-valued force: it has no small-perturbation coefficients (use "
                             "the bilinear film, or orbit coefficients)")
-    speed = _linear_speed(damper, y, z, current, samples)
-    return damper.linearised(y, z, 0.0, 0.0, current,
-                             step=PERTURBATION_FRACTION * speed / damper.clearance)
+    dv = PERTURBATION_FRACTION * _linear_speed(damper, y, z, current, samples)
+    dx = DISPLACEMENT_STEP * damper.clearance
+    steps = np.array([dx, dx, dv, dv])
+    base = np.array([y, z, 0.0, 0.0])
+    states = np.concatenate([base + np.diag(steps), base - np.diag(steps)]).T   # (4, 8)
+    f = np.array(damper.force(*states, current))                                # (2, 8)
+    jacobian = -(f[:, :4] - f[:, 4:]) / (2 * steps)
+    return jacobian[:, :2], jacobian[:, 2:]
 
 
 def _linear_speed(damper, y, z, current, samples):

@@ -39,6 +39,10 @@ COMMANDS = {
         ' over configuration keys, on a process pool or a Dask cluster (study.csv, figures, '
         "study.html linking every point's report)",
         uses_config=False),
+    "bearing": Command(
+        "the MR damper as a linear bearing: film stiffness and damping of circular centred "
+        "orbits over speed, orbit radius and current ([bearing] grid), and the small-"
+        "perturbation coefficients where they exist (bearing.csv, perturbation.csv, figure)"),
     "optimize": Command(
         'optimise the controlled current schedule (window start/end speeds, high and low '
         'current) for the smallest peak orbit under a cap on the transmitted force, by '

@@ -7,9 +7,9 @@ which builds its library objects so that every cross-field check runs before any
 import importlib
 
 MODULES = ("mrcal.config.schema.magnetics", "mrcal.config.schema.dynamics",
-           "mrcal.config.schema.outputs")
+           "mrcal.config.schema.outputs", "mrcal.config.schema.bearing")
 # outputs first: its [limits] checks bound the sizes that the other checks allocate
-VALIDATION_ORDER = (MODULES[2], MODULES[0], MODULES[1])
+VALIDATION_ORDER = (MODULES[2], MODULES[0], MODULES[1], MODULES[3])
 
 
 def _modules(order=MODULES):
