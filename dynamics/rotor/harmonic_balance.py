@@ -5,8 +5,8 @@ The rotor is axisymmetric and so are its supports, so under the static imbalance
 speed w the forward circular orbits y + i z = Q e^{i w t} are an exact periodic solution of
 equations 15-18 with any film whose force on a circular centred orbit is steady in the turning
 frame (the MR film is). With support stiffness k_i + K_i and damping C_i the complex amplitudes
-solve (K - w^2 M + i w (C + w G)) Q = m e_T w^2 (1, -i, 0, 0)... written for the real
-coordinates as in benchmarks/bench_peers.py; harmonic balance closes the loop: K_i, C_i are the
+solve (K - w^2 M + i w (C + w G)) Q = m e_T w^2 (1, -i, 0, 0) (y = Re Q_y e^{i w t}, as in
+benchmarks/bench_peers.py); harmonic balance closes the loop: K_i, C_i are the
 orbit coefficients at the journal orbit radii |Q_i| that they produce.
 """
 
@@ -84,3 +84,33 @@ def balanced_orbit(rotor, damper, omega, current, start=None):
     if not solution.success:
         raise RuntimeError(f"harmonic balance did not converge: {solution.message}")
     return np.exp(solution.x)
+
+
+def damped_whirl(rotor, omega, stiffness, damping):
+    """Damped whirl frequencies and logarithmic decrements on isotropic linear supports.
+
+    With r = y + i z and theta = phi_z - i phi_y (as in
+    :func:`dynamics.rotor.campbell.complex_whirl_matrix`) and supports of stiffness
+    k_i + K_i, damping C_i, equations 15-18 read m r'' + D0 r' + S0 r + D1 theta' + S1 theta = 0,
+    J_D theta'' - i omega J_A theta' + D1 r' + S1 r + D2 theta' + S2 theta = 0 (S_n = sum
+    (k_i + K_i) x_i^n, D_n = sum C_i x_i^n). Its roots s = -sigma + i lambda: lambda > 0
+    whirls forward, lambda < 0 backward; log decrement 2 pi sigma / |lambda|.
+
+    Returns
+    -------
+    forward, backward : list of (frequency rad/s, log decrement), ascending frequency
+    """
+    x = np.asarray(rotor.support_positions)
+    k = np.asarray(rotor.cage_stiffness) + np.asarray(stiffness, dtype=float)
+    c = np.asarray(damping, dtype=float) * np.ones_like(x)
+    s_mat = np.array([[k.sum(), (k * x).sum()], [(k * x).sum(), (k * x ** 2).sum()]])
+    d_mat = np.array([[c.sum(), (c * x).sum()], [(c * x).sum(), (c * x ** 2).sum()]])
+    d_mat = d_mat + np.diag([0.0, -1j * omega * rotor.axial_inertia])
+    m_inv = np.diag([1.0 / rotor.mass, 1.0 / rotor.diametral_inertia])
+    roots = np.linalg.eigvals(np.block([[np.zeros((2, 2)), np.eye(2)],
+                                        [-m_inv @ s_mat, -m_inv @ d_mat]]))
+    def modes(sign):    # overdamped roots (lambda = 0) do not whirl
+        return sorted((abs(s.imag), 2 * np.pi * -s.real / abs(s.imag))
+                      for s in roots if sign * s.imag > 0)
+
+    return modes(1), modes(-1)
