@@ -241,14 +241,45 @@ def test_ross_peer_gives_mrcal_unbalance_response_and_critical_speeds():
         mine = steady_orbit(ROTOR, SPEEDS[j], [oc.stiffness[j]] * 2, [oc.damping[j]] * 2)
         theirs = [abs(response[dof * n, j]) for n in (0, 2)]
         np.testing.assert_allclose(theirs, mine, rtol=2e-2)     # measured: 1e-4
-    # critical speeds: forward damped whirl = speed; and the log decrements on the way
-    modal = [model.run_modal(w) for w in SPEEDS[::7]]
-    for w, m in zip(SPEEDS[::7], modal):
-        forward, _ = damped_whirl(ROTOR, w, [np.interp(w, SPEEDS, oc.stiffness)] * 2,
-                                  [np.interp(w, SPEEDS, oc.damping)] * 2)
-        theirs = sorted((f, d) for f, d, whirl in zip(m.wd, m.log_dec, m.whirl_values())
-                        if whirl == 0.0)[:len(forward)]
-        np.testing.assert_allclose(np.array(theirs), np.array(forward), rtol=2e-2)
+    # forward damped whirl and log decrements on the Campbell diagram, and the critical speeds
+    # (forward whirl = speed) found on it
+    campbell = model.run_campbell(SPEEDS, frequencies=4)
+    theirs = np.array([sorted(zip(wd[whirl == 0.0], dec[whirl == 0.0])) for wd, dec, whirl in
+                       zip(campbell.wd, campbell.log_dec, campbell.whirl_values)])
+    mine = np.array([damped_whirl(ROTOR, w, [k] * 2, [c] * 2)[0]
+                     for w, k, c in zip(SPEEDS, oc.stiffness, oc.damping)])
+    np.testing.assert_allclose(theirs, mine, rtol=2e-2)      # measured: 5e-4
+    assert np.all(mine[:, :, 1] > 0.5)                       # well damped: log dec > 0.5
+    np.testing.assert_allclose(critical_speeds(theirs[:, :, 0]),
+                               mrcal_critical_speeds(orbit, current), rtol=2e-2)
+
+
+def critical_speeds(forward):
+    """Speeds (rad/s) where a forward branch (columns, on SPEEDS) crosses the 1x line."""
+    found = []
+    for branch in forward.T:
+        gap = branch - SPEEDS
+        for j in np.flatnonzero(np.sign(gap[:-1]) != np.sign(gap[1:])):
+            found.append(SPEEDS[j] - gap[j] * (SPEEDS[j + 1] - SPEEDS[j]) / (gap[j + 1] - gap[j]))
+    return sorted(found)
+
+
+def mrcal_critical_speeds(orbit, current):
+    """mrcal's critical speeds of the rotor on the film's elements at ``orbit``, each refined
+    with the coefficients at the speed itself (ROSS interpolates them between SPEEDS)."""
+    from scipy.optimize import brentq
+
+    def gap(w, branch):
+        oc = orbit_coefficients(DAMPER, orbit, w, current)
+        return damped_whirl(ROTOR, w, [oc.stiffness] * 2, [oc.damping] * 2)[0][branch][0] - w
+
+    found = []
+    for branch in range(2):
+        values = [gap(w, branch) for w in SPEEDS]
+        for j in np.flatnonzero(np.sign(values[:-1]) != np.sign(values[1:])):
+            found.append(brentq(gap, SPEEDS[j], SPEEDS[j + 1], args=(branch,), xtol=1e-9))
+    assert found, "no critical speed in the range: the test would compare nothing"
+    return sorted(found)
 
 
 @pytest.mark.slow
