@@ -134,17 +134,12 @@ def rotor_comparison():
 def ross_runup(step=1e-4):
     """ROSS's run-up of the same rotor: (first s, second s, peak m, speed rad/s, import s)."""
     start = time.perf_counter()
-    import ross
+    import ross  # noqa: F401  (its import alone is timed)
     imported = time.perf_counter() - start
-    stiff = ross.Material(name="practically_rigid", rho=1e-3, E=2.1e16, G_s=8.1e15)
-    x1, x2 = ROTOR.support_positions
-    shaft = [ross.ShaftElement(L=-x1, idl=0.0, odl=0.05, material=stiff, n=0),
-             ross.ShaftElement(L=x2, idl=0.0, odl=0.05, material=stiff, n=1)]
-    disk = [ross.DiskElement(n=1, m=ROTOR.mass, Id=ROTOR.diametral_inertia,
-                             Ip=ROTOR.axial_inertia)]
-    bearings = [ross.BearingElement(n=n, kxx=k, kyy=k, cxx=DAMPING, cyy=DAMPING)
-                for n, k in zip((0, 2), ROTOR.cage_stiffness)]
-    rotor = ross.Rotor(shaft, disk, bearings)
+    from mrcal.ross_export import bearing_element, rigid_rotor_model
+
+    rotor = rigid_rotor_model(ROTOR, [lambda n, k=k: bearing_element(n, k, DAMPING)
+                                      for k in ROTOR.cage_stiffness])
     t = np.arange(0.0, END + step / 2, step)
     omega = np.interp(t, SPEED.times, SPEED.omegas)
     force = rotor.unbalance_force_over_time([1], [ROTOR.mass * ROTOR.eccentricity], [0.0],
