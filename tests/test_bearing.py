@@ -172,7 +172,7 @@ def test_large_yield_stress_locks_the_film_and_the_orbit_creeps():
     # where it diverges: at tau_y ~ 6 kPa the film never yields on the orbit; it acts as the
     # Newtonian core of kappa eta (C_eq ~ 1e6 N s/m), so the journals creep into their orbit
     # with the time constant C_eq / k_cage ~ 2.4 s. After 0.6 s of run the orbit is still
-    # ~10 % off the balance, and its radius still swings by as much as its mean: a run-up
+    # ~12 % off the balance, and its radius still swings by as much as its mean: a run-up
     # never sees the steady orbit the linear element describes
     damper = strong_fluid()
     radii, spread = settled_orbit(damper, 200.0, 2.0, 0.6)
@@ -240,7 +240,7 @@ def test_ross_peer_gives_mrcal_unbalance_response_and_critical_speeds():
     for j in range(0, len(SPEEDS), 5):
         mine = steady_orbit(ROTOR, SPEEDS[j], [oc.stiffness[j]] * 2, [oc.damping[j]] * 2)
         theirs = [abs(response[dof * n, j]) for n in (0, 2)]
-        np.testing.assert_allclose(theirs, mine, rtol=2e-2)     # measured: 1e-4
+        np.testing.assert_allclose(theirs, mine, rtol=2e-2)     # measured: 5.5e-4
     # forward damped whirl and log decrements on the Campbell diagram, and the critical speeds
     # (forward whirl = speed) found on it
     campbell = model.run_campbell(SPEEDS, frequencies=4)
@@ -248,7 +248,7 @@ def test_ross_peer_gives_mrcal_unbalance_response_and_critical_speeds():
                        zip(campbell.wd, campbell.log_dec, campbell.whirl_values)])
     mine = np.array([damped_whirl(ROTOR, w, [k] * 2, [c] * 2)[0]
                      for w, k, c in zip(SPEEDS, oc.stiffness, oc.damping)])
-    np.testing.assert_allclose(theirs, mine, rtol=2e-2)      # measured: 5e-4
+    np.testing.assert_allclose(theirs, mine, rtol=2e-2)      # measured: 3e-3 (5e-3 log dec)
     assert np.all(mine[:, :, 1] > 0.5)                       # well damped: log dec > 0.5
     np.testing.assert_allclose(critical_speeds(theirs[:, :, 0]),
                                mrcal_critical_speeds(orbit, current), rtol=2e-2)
