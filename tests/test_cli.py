@@ -28,7 +28,8 @@ OWN_OPTIONS = {"mesh": ("--quick", "--eccentricity-mm"), "calibrate": ("--quick"
                "compare": ("--calibration", "--quick"), "campbell": (),
                "simulate": ("--calibration", "--quick"), "run": ("--quick", "--resume"),
                "study": ("--executor", "--workers", "--scheduler", "--resume"),
-               "optimize": ("--executor", "--force-cap-N", "--bound", "--maxiter")}
+               "optimize": ("--executor", "--force-cap-N", "--bound", "--maxiter"),
+               "bearing": ("--calibration",)}
 
 
 @pytest.mark.parametrize("name", SUBCOMMANDS)
