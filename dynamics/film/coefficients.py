@@ -23,6 +23,8 @@ compiled kernel), never from a second film model:
   describing function of dry friction).
 """
 
+import dataclasses
+
 import numpy as np
 
 from dynamics.errors import DynamicsError
@@ -39,8 +41,9 @@ DISPLACEMENT_STEP = 1e-4            # clearances: small against the distance to 
                                     # e/c = 0.999
 
 
+@dataclasses.dataclass(frozen=True)
 class OrbitCoefficients:
-    """K_eq (N/m), C_eq (N s/m) of a circular centred orbit, and the forces they come from.
+    """K_eq (N/m), C_eq (N s/m) of circular centred orbits, and the forces they come from.
 
     Attributes
     ----------
@@ -53,10 +56,11 @@ class OrbitCoefficients:
         an exact circular orbit, the quadrature's rotation error in practice.
     """
 
-    def __init__(self, radial, tangential, spread, radius, whirl):
-        self.radial_force, self.tangential_force, self.spread = radial, tangential, spread
-        self.stiffness = -radial / radius
-        self.damping = -tangential / (radius * whirl)
+    stiffness: np.ndarray
+    damping: np.ndarray
+    radial_force: np.ndarray
+    tangential_force: np.ndarray
+    spread: np.ndarray
 
 
 def orbit_coefficients(damper, radius, whirl, current, phases=ORBIT_PHASES):
@@ -100,7 +104,7 @@ def orbit_coefficients(damper, radius, whirl, current, phases=ORBIT_PHASES):
     mean_r, mean_t = radial.mean(axis=-1), tangential.mean(axis=-1)
     size = np.maximum(np.hypot(mean_r, mean_t), np.finfo(float).tiny)
     spread = np.hypot(radial - mean_r[..., None], tangential - mean_t[..., None]).max(axis=-1)
-    return OrbitCoefficients(mean_r, mean_t, spread / size, r, w)
+    return OrbitCoefficients(-mean_r / r, -mean_t / (r * w), mean_r, mean_t, spread / size)
 
 
 def perturbation_coefficients(damper, y, z, current, samples=256):
@@ -136,7 +140,7 @@ def perturbation_coefficients(damper, y, z, current, samples=256):
         set-valued) or a film that cavitates at any velocity (p_cavitation = p_ambient, the
         pi-film: its force is positively homogeneous in v, not linear).
     """
-    if damper.model == "bingham":
+    if getattr(damper.rheology, "sticks", False):
         raise DynamicsError("rheology", "the Bingham film at rest is a rigid plug with a "
                             "set-valued force: it has no small-perturbation coefficients (use "
                             "the bilinear film, or orbit coefficients)")
