@@ -32,9 +32,10 @@ from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResul
 from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeOptions,
                                     ScheduleObjective, default_space, optimize)
 
-__all__ = ["BearingMap", "bearing_coefficients", "ross_bearing", "CalibrateOptions", "Calibration", "CampbellResult", "Comparison", "ConfigError",
+__all__ = ["CalibrateOptions", "Calibration", "CampbellResult", "Comparison", "ConfigError",
            "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions", "MeshResult",
            "OptimizationResult", "OptimizeOptions", "RunOptions", "RunStopped", "RunUpCase",
            "RunUps", "ScheduleObjective", "SimulateOptions", "Study", "StudyOptions",
            "StudyResult", "StudySpec", "calibrate", "campbell", "compare", "default_space",
-           "mesh", "optimize", "parse_study_file", "run", "run_study", "simulate"]
+           "mesh", "optimize", "parse_study_file", "run", "run_study", "simulate",
+           "BearingMap", "bearing_coefficients", "ross_bearing"]

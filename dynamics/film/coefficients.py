@@ -35,10 +35,8 @@ ORBIT_PHASES = 8   # samples of one orbit for its first harmonic: the rotating-f
 PERTURBATION_FRACTION = 0.1   # velocity step / the smallest velocity at which the film yields
                               # or cavitates: the force is linear below it, so central
                               # differences are exact there, and 10 x keeps the step inside
-
-
-DISPLACEMENT_STEP = 1e-4            # clearances: small against the distance to contact up to
-                                    # e/c = 0.999
+DISPLACEMENT_STEP = 1e-4      # clearances: small against the distance to contact (1e-3 c at
+                              # e/c = 0.999); at rest F = 0 at every position anyway
 
 
 @dataclasses.dataclass(frozen=True)
