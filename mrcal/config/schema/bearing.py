@@ -8,9 +8,10 @@ The same orbit shares are the static eccentricities of the small-perturbation co
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
 
-# One grid point is ORBIT_PHASES (8) film states, about 15-20 us each (compiled kernel,
-# benchmarks/bench_damper.py); 200 000 points are then about 30 s
-SECONDS_PER_POINT = 1.6e-4
+# One grid point is ORBIT_PHASES (8) film states of the compiled kernel. Measured on the shared
+# 2-core machine at load 6.6: 0.42 ms a point (bilinear, 20 000 points in 8.4 s), 0.24 ms
+# (Bingham); the bilinear figure, rounded up, bounds the cost
+SECONDS_PER_POINT = 4.5e-4
 
 SECTIONS = {
     "bearing": {
