@@ -73,6 +73,7 @@ class Drawing:
     max_elements: int = 2_000_000
 
     shares_topology = False
+    density_per_ampere = 0.0  # every coil of a drawing has its turns: J = sign N I / area
 
     def __post_init__(self):
         path = Path(self.path)
@@ -140,7 +141,7 @@ class _Session:
     finalised (gmsh is a process-wide singleton)."""
 
     def __init__(self, values):
-        self.argv = ["gmsh"] + [a for n, v in values.items() for a in ("-setnumber", n, repr(v))]
+        self.argv = ["gmsh"] + [a for n, v in values.items() for a in ("-setnumber", n, repr(float(v)))]
 
     def __enter__(self):
         import gmsh

@@ -145,6 +145,20 @@ class DamperSection:
         """The same section with another eccentricity (validated), m."""
         return replace(self, eccentricity=eccentricity)
 
+    # The geometry protocol of the sweep (shared with geometry.drawing.Drawing) ----------------
+    shares_topology = True
+    """Every eccentricity gives the same mesh topology (the sweep reuses patterns and fields)."""
+
+    def mesh_at(self, eccentricity, spacing):
+        """The TaggedMesh of this section at eccentricity e (m) (geometry.mesher)."""
+        from geometry.mesher import mesh_section
+        return mesh_section(self.with_eccentricity(eccentricity), spacing)
+
+    @property
+    def density_per_ampere(self):
+        """Coil current density at 1 A, A/m^2."""
+        return self.current_density_per_ampere
+
     # Regions ----------------------------------------------------------------------------------
     def rectangles(self):
         """All non-air regions as tagged rectangles (list of Rect), metres.

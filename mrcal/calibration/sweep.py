@@ -18,9 +18,9 @@ from threadpoolctl import threadpool_limits
 
 from fem import MagnetostaticProblem, TangentFactors
 from fem.linear_solver import factorized_solve
-from geometry import GeometryError, mesh_section
+from geometry import GeometryError
 from geometry.errors import mm
-from geometry.regions import FILM_NAME
+from geometry.regions import BUILT_IN, FILM_NAME
 from mrcal.io.progress import progress
 
 REFERENCE_CURRENT = 1.0  # A; the one solve that linear materials scale to every current
@@ -153,17 +153,20 @@ def solve_position(section, materials, spacing, eccentricity, currents, solver=f
                    previous=(), tangents=None):
     """Mesh and solve one eccentricity (m) at each current (A).
 
+    ``section`` is a geometry.DamperSection or a geometry.drawing.Drawing: anything with
+    ``mesh_at(eccentricity, spacing)``, ``density_per_ampere`` and ``shares_topology``.
     ``solver`` is a factory of fem.linear_solver (the benchmark swaps in scipy's spsolve).
     ``previous`` (PositionResults of the same section, nearest last) lend their system pattern
     and ordering (same topology) and, for saturating materials, Newton's starting points;
     ``tangents`` (fem.TangentFactors) their Newton factorisations as preconditioners.
     """
     t0 = time.perf_counter()
-    moved = section.with_eccentricity(eccentricity)
-    mesh = mesh_section(moved, spacing)
+    mesh = section.mesh_at(eccentricity, spacing)
+    density = section.density_per_ampere
     t1 = time.perf_counter()
+    previous = previous if section.shares_topology else ()
     problem = MagnetostaticProblem(
-        mesh, materials, moved.current_density_per_ampere, solver=solver,
+        mesh, materials, density, solver=solver,
         system=previous[-1].problem.system if previous else None,
         position=f"eccentricity {mm(eccentricity)}", tangents=tangents)
     fields = problem.solve_currents(currents, REFERENCE_CURRENT,
@@ -171,10 +174,10 @@ def solve_position(section, materials, spacing, eccentricity, currents, solver=f
     t2 = time.perf_counter()
     means = {current: field.film_means() for current, field in fields.items()}
     linear = None if materials.is_linear else linear_film_means(
-        mesh, materials, moved.current_density_per_ampere, solver, problem.system)
+        mesh, materials, density, solver, problem.system)
     t3 = time.perf_counter()
     return PositionResult(eccentricity, mesh, problem, fields, means, t1 - t0, t2 - t1, t3 - t2,
-                          (materials, moved.current_density_per_ampere, solver), linear)
+                          (materials, density, solver), linear)
 
 
 def linear_film_means(mesh, materials, density_per_ampere, solver=factorized_solve, system=None):
@@ -268,14 +271,14 @@ def induction_table(results, sweep, reference=None):
     for k, result in enumerate(results):
         currents = sweep.solved_currents
         peaks = peak_inductions(result, currents)
-        for tag in FILM_NAME:
-            sign = 1.0 if FILM_NAME[tag] == "bottom" else -1.0
-            h = sweep.clearance + sign * result.eccentricity
+        regions = result.mesh.regions
+        for tag, normal in regions.films().items():
+            h = film_thickness(sweep.clearance, normal, result.eccentricity)
             if not sweep.in_range(h):
                 continue
             for current in currents:
                 b_abs, b_normal = result.means(current)[tag]
-                row = (h, current, b_abs, b_normal, result.eccentricity, FILM_NAME[tag],
+                row = (h, current, b_abs, b_normal, result.eccentricity, film_label(regions, tag),
                        peaks[current]["steel"], peaks[current]["mr_fluid"])
                 if reference is not None:
                     row += (current * reference[k][tag],)
@@ -285,6 +288,17 @@ def induction_table(results, sweep, reference=None):
     if reference is not None:
         names += ("B_linear_reference_T",)
     return {name: np.array([row[k] for row in rows]) for k, name in enumerate(names)}
+
+
+def film_thickness(clearance, normal, eccentricity):
+    """Thickness (m) of the film of outward normal ``normal`` when the inner assembly is
+    displaced by ``eccentricity`` (m) along +y: c - e n_y (top film c - e, bottom c + e)."""
+    return clearance - eccentricity * normal[1]
+
+
+def film_label(regions, tag):
+    """The "film" column: top / bottom for the built-in section, else the group's name."""
+    return FILM_NAME[tag] if regions is BUILT_IN else regions[tag].name
 
 
 def peak_inductions(result, currents):

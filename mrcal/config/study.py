@@ -27,8 +27,9 @@ class Param:
 
     Parameters
     ----------
-    default : float, int, bool, str or list of float
-        Default value, written in ``unit``.
+    default : float, int, bool, str, list of float or dict
+        Default value, written in ``unit``. A dict is a TOML table of names (e.g. a drawing's
+        physical groups) checked by the schema's ``validate``, stored as given.
     unit : str or None
         Canonical unit token (see :data:`mrcal.config.units.UNITS`); None for dimensionless or text values.
     doc : str
@@ -152,6 +153,10 @@ def _to_si(where, value, param, token):
         if not (isinstance(value, int) and not isinstance(value, bool)):
             raise ConfigError(f"{where}: expected an integer, got {value!r}")
         _check_number(where, value, param)
+        return value
+    if kind is dict:
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where}: expected a table such as {{name = value}}, got {value!r}")
         return value
     if kind in (list, tuple):
         if not isinstance(value, list) or not (value or param.empty):
@@ -380,6 +385,8 @@ def _message(error):
 
 
 def _toml_value(value):
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):

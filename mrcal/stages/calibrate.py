@@ -20,7 +20,7 @@ from dynamics import InductionLaw
 from mrcal.calibration import nonlinear
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
-from mrcal.config.schema.magnetics import materials_of, section_of, spacing_of, sweep_of
+from mrcal.config.schema.magnetics import geometry_of, materials_of, spacing_of, sweep_of
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
 from mrcal.io.provenance import write_run_info
@@ -30,7 +30,7 @@ log = logging.getLogger("mrcal")
 
 HELP = COMMANDS["calibrate"].help
 
-SECTIONS = ("geometry", "materials", "mesh", "sweep")
+SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep")
 AVERAGING = ("mean over each whole film region: its full thickness and the whole damper length "
              "(the paper averages the slight variations along the length)")
 
@@ -64,8 +64,8 @@ class Calibration:
         ``{"linear": LawFit, "nonlinear": LawFit}``; the nonlinear fit of B is the primary one.
     positions : list
         The solved eccentric positions (mrcal.calibration.sweep.PositionResult), concentric first.
-    section : geometry.DamperSection
-        The concentric cross-section.
+    section : geometry.DamperSection or geometry.drawing.Drawing
+        The concentric cross-section, or the user's drawing.
     options : CalibrateOptions
     time_s : float
         Wall time of the computation, s.
@@ -266,7 +266,7 @@ def calibrate(study, options=CalibrateOptions()):
     >>> cal.law.induction(2.5e-3, 1.0)                                   # doctest: +SKIP
     """
     start = time.perf_counter()
-    section, sweep, materials = section_of(study), sweep_of(study, options.quick), \
+    section, sweep, materials = geometry_of(study), sweep_of(study, options.quick), \
         materials_of(study)
     positions = run_sweep(section, materials, spacing_of(study, options.quick), sweep)
     if materials.is_linear:

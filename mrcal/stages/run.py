@@ -60,9 +60,10 @@ class Stage:
 
 
 STAGES = (
-    Stage("mesh", ("geometry", "materials", "mesh", "outputs"),
+    Stage("mesh", ("geometry", "drawing", "materials", "mesh", "outputs"),
           options=lambda run, out: mesh.MeshOptions(quick=run.quick)),
-    Stage("calibrate", ("geometry", "materials", "mesh", "sweep", "outputs"), ("mesh",),
+    Stage("calibrate", ("geometry", "drawing", "materials", "mesh", "sweep", "outputs"),
+          ("mesh",),
           options=lambda run, out: calibrate.CalibrateOptions(quick=run.quick)),
     Stage("compare", (), ("calibrate",),
           options=lambda run, out: compare.CompareOptions(

@@ -7,9 +7,10 @@ which builds its library objects so that every cross-field check runs before any
 import importlib
 
 MODULES = ("mrcal.config.schema.magnetics", "mrcal.config.schema.dynamics",
-           "mrcal.config.schema.outputs")
-# outputs first: its [limits] checks bound the sizes that the other checks allocate
-VALIDATION_ORDER = (MODULES[2], MODULES[0], MODULES[1])
+           "mrcal.config.schema.outputs", "mrcal.config.schema.drawing")
+# outputs first: its [limits] checks bound the sizes that the other checks allocate; the
+# drawing last: it meshes, once every cheaper check has passed
+VALIDATION_ORDER = (MODULES[2], MODULES[0], MODULES[1], MODULES[3])
 
 
 def _modules(order=MODULES):

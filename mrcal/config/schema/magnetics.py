@@ -23,6 +23,10 @@ def _mm(name):
     return round(getattr(DEFAULT_SECTION, name) * 1e3, 9)
 
 _GEOMETRY = {
+    "file": Param("", None, "a gmsh drawing of the section (.geo, Python gmsh script or .msh; "
+                  "its groups' roles in [drawing]) instead of the built-in one below, whose "
+                  "dimensions it then ignores (clearance and max_current still apply); empty: "
+                  "the built-in section", source="choice"),
     "shaft_radius": Param(
         _mm("shaft_radius"), "mm", "radius of the steel shaft (a test-rig size)",
         check="positive"),
@@ -154,6 +158,12 @@ def section_of(study, eccentricity=0.0, label="eccentricity"):
     from geometry import DamperSection
     return study.build("geometry", DamperSection, labels={"eccentricity": label},
                        eccentricity=eccentricity)
+
+
+def geometry_of(study):
+    """What the sweep meshes: the study's drawing (geometry.file) or its built-in section."""
+    from mrcal.config.schema.drawing import drawing_of
+    return drawing_of(study) or section_of(study)
 
 
 def bh_curve_of(study, material):
