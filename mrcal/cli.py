@@ -10,6 +10,7 @@ key or option), 130 / 143 interrupted by SIGINT / SIGTERM (files written so far 
 
 import argparse
 import importlib
+import json
 import logging
 import signal
 import sys
@@ -49,6 +50,9 @@ def _common_options(config=True):
     if config:  # not for ``mrcal study``: its study file names the base configuration
         group.add_argument("--config", metavar="FILE", type=Path,
                            help="TOML study file layered over the built-in defaults")
+        group.add_argument("--geometry", metavar="FILE", type=Path,
+                           help="a gmsh drawing (.geo, .py, .msh) of the section, as "
+                                "geometry.file (its groups' roles in [drawing])")
     group.add_argument("--set", metavar="SECTION.KEY=VALUE", action="append", default=[],
                        help="override one key, with its unit in the key name, e.g. "
                             "--set geometry.clearance_mm=2.0 (repeatable, applied last)")
@@ -153,7 +157,9 @@ def _run(args, argv):
     if hasattr(module, "resolve"):  # a subcommand with its own base (mrcal study FILE)
         study = module.resolve(args)
     else:
-        study = Study.resolve(args.config, args.set)
+        drawing = [f"geometry.file={json.dumps(str(args.geometry))}"] \
+            if getattr(args, "geometry", None) else []
+        study = Study.resolve(args.config, drawing + args.set)
     validate(study)
     if args.command == "config":
         return _config_action(study, args)

@@ -24,6 +24,10 @@ def calibration_figures(calibration):
         A finished calibration (its table, fits, section and the solved positions).
     """
     c = calibration
+    from geometry.drawing import Drawing
+    if isinstance(c.section, Drawing):
+        from mrcal.report.drawing_figures import drawing_calibration_figures
+        return drawing_calibration_figures(c)
     first, last = c.positions[0], c.positions[-1]
     extreme = c.section.with_eccentricity(last.eccentricity)
     linear = c.is_linear

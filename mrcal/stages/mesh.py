@@ -11,11 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
-from geometry.export import write_mesh
+from geometry.export import MSH_PHYSICAL_OFFSET, to_meshio, write_mesh, write_meshio
 from geometry.regions import FILM_BOTTOM, FILM_TOP, NAMES
 from mrcal.io.output import save_figure, write_json
 from mrcal.io.folder import record_written, result_folder
 from mrcal.io.provenance import write_run_info
+from mrcal.config.schema.drawing import check_drawing, drawing_of
 from mrcal.config.schema.magnetics import section_of, spacing_of
 from mrcal.stages import COMMANDS
 
@@ -48,6 +49,36 @@ def mesh_summary(tagged_mesh, section):
                             "bottom": film_layers(tagged_mesh, FILM_BOTTOM)},
             "elements_per_region": counts, "region_tags": {str(t): n for t, n in NAMES.items()},
             "box_m": list(section.box)}
+
+
+def drawing_summary(tagged_mesh, drawing):
+    """Sizes of a drawing's mesh, elements per group and the film element sizes, JSON-ready."""
+    from fem import p2_dof_count
+    table, x = tagged_mesh.regions, tagged_mesh.points
+    edges = np.hstack([tagged_mesh.triangles[[0, 1]], tagged_mesh.triangles[[1, 2]],
+                       tagged_mesh.triangles[[2, 0]]])
+    lengths = np.hypot(*(x[:, edges[0]] - x[:, edges[1]])).reshape(3, -1).mean(axis=0)
+    return {"elements": tagged_mesh.n_elements, "nodes": tagged_mesh.n_nodes,
+            "dofs_P2": p2_dof_count(tagged_mesh), "drawing": str(drawing.path),
+            "elements_per_region": {table[t].name: int(np.sum(tagged_mesh.tags == t))
+                                    for t in table},
+            "film_mean_edge_m": {table[t].name: float(lengths[tagged_mesh.tags == t].mean())
+                                 for t in table.films()},
+            "region_tags": {str(t): table[t].name for t in table}}
+
+
+def write_drawing_mesh(path, tagged_mesh):
+    """mesh.vtu / mesh.msh of a drawing, its regions named after its groups (write_mesh names
+    the built-in section's)."""
+    mesh = to_meshio(tagged_mesh)
+    offset = MSH_PHYSICAL_OFFSET if str(path).endswith(".msh") else 0
+    mesh.field_data = {r.name: np.array([t + offset, 2])
+                       for t, r in tagged_mesh.regions.regions.items()}
+    if not offset:
+        return write_meshio(path, mesh)
+    tags = mesh.cell_data["region"][0]
+    mesh.cell_data = {"gmsh:physical": [tags + offset], "gmsh:geometrical": [tags]}
+    return write_meshio(path, mesh, file_format="gmsh22", binary=False)
 
 
 def figure_mesh(tagged_mesh, section, zoom=False):
@@ -98,8 +129,16 @@ class MeshResult:
     mesh: object
     summary: dict
 
+    @property
+    def is_drawing(self):
+        return "drawing" in self.summary
+
     def figures(self):
         """``{file name: Figure}``: the tagged section (paper fig. 4) and a film zoom."""
+        if self.is_drawing:
+            from mrcal.report.drawing_figures import figure_drawing
+            return {"mesh.png": figure_drawing(
+                self.mesh, f"{self.section.path.name}: {self.mesh.n_elements} P2 triangles")}
         return {"mesh.png": figure_mesh(self.mesh, self.section),
                 "mesh_film_zoom.png": figure_mesh(self.mesh, self.section, zoom=True)}
 
@@ -108,8 +147,9 @@ class MeshResult:
         outputs = self.study.si("outputs")
         with result_folder(folder) as folder:
             write_run_info(folder, self.study, argv)
+            write = write_drawing_mesh if self.is_drawing else write_mesh
             for name in ("mesh.vtu", "mesh.msh"):
-                record_written(write_mesh(folder / name, self.mesh))
+                record_written(write(folder / name, self.mesh))
             write_json(folder / "mesh.json", self.summary)
             if outputs["figures"]:
                 for name, fig in self.figures().items():
@@ -125,6 +165,11 @@ def mesh(study, options=MeshOptions()):
     """
     from geometry import mesh_section
 
+    drawing = drawing_of(study)
+    if drawing is not None:
+        tagged, = check_drawing(study, drawing, spacing_of(study, options.quick),
+                                (options.eccentricity,))
+        return MeshResult(study, drawing, tagged, drawing_summary(tagged, drawing))
     section = section_of(study, eccentricity=options.eccentricity, label="--eccentricity-mm")
     tagged = mesh_section(section, spacing_of(study, options.quick))
     return MeshResult(study, section, tagged, mesh_summary(tagged, section))
@@ -132,7 +177,8 @@ def mesh(study, options=MeshOptions()):
 
 def check(study, options):
     """Every input error of ``mesh`` (the eccentricity option) before anything is written."""
-    section_of(study, eccentricity=options.eccentricity, label="--eccentricity-mm")
+    if drawing_of(study) is None:
+        section_of(study, eccentricity=options.eccentricity, label="--eccentricity-mm")
 
 
 def options_from(args):
@@ -145,6 +191,7 @@ def execute(study, out, options):
     result = mesh(study, options)
     result.save(out)
     summary = result.summary
-    log.info("mesh: %d triangles, %d nodes, %d P2 dofs; film layers %s", summary["elements"],
-             summary["nodes"], summary["dofs_P2"], summary["film_layers"])
-    return {k: summary[k] for k in ("elements", "nodes", "dofs_P2", "film_layers")}
+    films = "film_layers" if "film_layers" in summary else "film_mean_edge_m"
+    log.info("mesh: %d triangles, %d nodes, %d P2 dofs; %s %s", summary["elements"],
+             summary["nodes"], summary["dofs_P2"], films.replace("_", " "), summary[films])
+    return {k: summary[k] for k in ("elements", "nodes", "dofs_P2", films)}
