@@ -20,6 +20,8 @@ from dynamics import InductionLaw
 from mrcal.calibration import nonlinear
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
+from geometry.drawing import Drawing
+from mrcal.config.schema.drawing import check_sweepable
 from mrcal.config.schema.magnetics import geometry_of, materials_of, spacing_of, sweep_of
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
@@ -268,6 +270,8 @@ def calibrate(study, options=CalibrateOptions()):
     start = time.perf_counter()
     section, sweep, materials = geometry_of(study), sweep_of(study, options.quick), \
         materials_of(study)
+    if isinstance(section, Drawing):
+        check_sweepable(study, section)
     positions = run_sweep(section, materials, spacing_of(study, options.quick), sweep)
     if materials.is_linear:
         table = induction_table(positions, sweep)

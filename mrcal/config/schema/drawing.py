@@ -163,11 +163,13 @@ def validate(study):
     drawing = drawing_of(study)
     if drawing is None:
         return
-    if drawing.is_mesh:
-        check_drawing(study, drawing, spacing_of(study), (0.0,))
-        return
-    if not drawing.eccentricity_parameter:
-        raise ConfigError(f"{study.key('drawing', 'eccentricity_parameter')}: a gmsh drawing "
-                          "needs the name of the parameter the sweep sets")
-    ends = sweep_of(study).eccentricities()[[0, -1]]
+    ends = sweep_of(study).eccentricities()[[0, -1]] if drawing.eccentricity_parameter else (0.0,)
     check_drawing(study, drawing, spacing_of(study), tuple(ends))
+
+
+def check_sweepable(study, drawing):
+    """A calibration sweeps the eccentricity: refuse a drawing that has no parameter for it."""
+    if not drawing.eccentricity_parameter:
+        raise ConfigError(f"{study.key('drawing', 'eccentricity_parameter')}: the calibration "
+                          f"sweeps the eccentricity, and {drawing.path.name} has no parameter "
+                          "for it (a .msh is one position: mrcal mesh only)")
