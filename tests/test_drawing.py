@@ -110,13 +110,12 @@ def test_central_coil_crosses_the_film_twice_so_x2_doubles():
 
 def test_a_ready_msh_with_physical_names_gives_the_same_mesh_and_field(tmp_path):
     assert main(["mesh", "--config", str(GEOMETRIES / "c_core.toml"), "--set",
-                 f"geometry.file={json.dumps(str(GEOMETRIES / 'c_core.py'))}", "-q",
-                 "--out", str(tmp_path / "mesh")]) == 0
+                 f"geometry.file={json.dumps(str(GEOMETRIES / 'c_core.py'))}", "-q", "--quick",
+                 "--set", "outputs.figures=false", "--out", str(tmp_path / "mesh")]) == 0
     drawn = study_of("c_core")
     msh = drawn.with_values({"geometry.file": str(tmp_path / "mesh" / "mesh.msh"),
                              "drawing.length_unit": "m"})
-    original, again = drawing_of(drawn).mesh_at(0.0, MeshSpacing()), \
-        drawing_of(msh).mesh_at(0.0, MeshSpacing())
+    original, again = drawing_of(drawn).mesh_at(0.0, COARSE), drawing_of(msh).mesh_at(0.0, COARSE)
     assert again.n_elements == original.n_elements
     assert film_b(again, msh)["gap"] == pytest.approx(film_b(original, drawn)["gap"], rel=1e-9)
 
