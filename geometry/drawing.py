@@ -9,6 +9,7 @@ Every position is meshed afresh: two positions need not share one topology.
 """
 
 import math
+import multiprocessing
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +18,7 @@ import numpy as np
 
 from geometry.errors import GeometryError
 from geometry.mesher import TaggedMesh
-from geometry.regions import Region, RegionTable
+from geometry.regions import RegionTable, film_thickness
 
 SUFFIXES = (".geo", ".py", ".msh")
 # Materials that carry the flux of a film on both sides (fem.materials' saturable steel).
@@ -99,10 +100,6 @@ class Drawing:
         return RegionTable({k + 1: self.regions[name] for k, name in
                             enumerate(sorted(self.regions))})
 
-    def film_thickness(self, region, eccentricity):
-        """Thickness of the film ``region`` at eccentricity e (m): c - e n_y."""
-        return self.clearance - eccentricity * region.film_normal[1]
-
     def parameters(self, eccentricity):
         """gmsh parameter values (drawing units) of the position ``eccentricity`` (m)."""
         values = {name: value / self.length_unit for name, value in self.constants.items()}
@@ -173,8 +170,8 @@ def _load(gmsh, drawing, values):
         defaults = namespace.get("PARAMETERS", {})
         for name in values:
             if name not in defaults:
-                raise DrawingError("parameters", f"parameter {name} is not in PARAMETERS of "
-                                   f"{path.name}")
+                raise DrawingError(_field(drawing, name), f"parameter {name} is not in "
+                                   f"PARAMETERS of {path.name}")
         gmsh.model.add(path.stem)
         namespace["draw"](gmsh, {**defaults, **values})
         return
@@ -182,21 +179,31 @@ def _load(gmsh, drawing, values):
         text = path.read_text()
         for name in values:
             if not _declares(text, name):
-                raise DrawingError("parameters", f"parameter {name} is not in {path.name} "
-                                   "(declare it with DefineConstant)")
+                raise DrawingError(_field(drawing, name), f"parameter {name} is not in "
+                                   f"{path.name} (declare it with DefineConstant)")
     gmsh.open(str(path))
     for name, value in values.items():
         got = gmsh.parser.getNumber(name)
         if len(got) == 0 or not math.isclose(got[0], value, rel_tol=1e-12, abs_tol=1e-12):
-            raise DrawingError("parameters", f"parameter {name} of {path.name} is assigned in "
-                               "the file; declare it with DefineConstant so mrcal can set it")
+            raise DrawingError(_field(drawing, name), f"parameter {name} of {path.name} is "
+                               "assigned in the file; declare it with DefineConstant so mrcal "
+                               "can set it")
+
+
+def _field(drawing, name):
+    """The error field of gmsh parameter ``name``: the eccentricity's or a constant's."""
+    return "eccentricity_parameter" if name == drawing.eccentricity_parameter else "constants"
 
 
 def mesh_drawing(drawing, eccentricity, spacing):
     """Mesh ``drawing`` at eccentricity e (m) with 3-node triangles.
 
-    Element size: ``spacing.h`` (m) everywhere, and at most the film thickness divided by
-    ``drawing.film_layers`` on every point of a film's boundary (gmsh grades in between).
+    Element size: ``spacing.h`` (m) in every region that is not air, growing with the distance
+    from them in the air, and at most the film thickness divided by ``drawing.film_layers``
+    inside each film. gmsh runs in a child process: a syntax error leaves gmsh's parser broken
+    for the rest of the process that met it (gmsh 4.15, even across finalize), and a crash of
+    gmsh must not take the sweep with it (in a daemonic process, which may not have children,
+    it runs in the process itself).
 
     Returns
     -------
@@ -210,25 +217,67 @@ def mesh_drawing(drawing, eccentricity, spacing):
         parameter missing from the file, gmsh failing (its message, shortened), or more
         elements than ``drawing.max_elements`` (estimated before meshing).
     """
-    values = drawing.parameters(eccentricity)
-    session = _Session(values)
-    with session as gmsh:
-        try:
-            _load(gmsh, drawing, values)
-            groups = _physical_groups(gmsh)
-            _check_roles(drawing, groups)
-            if not drawing.is_mesh:
-                _set_sizes(gmsh, drawing, groups, eccentricity, spacing)
-                gmsh.model.mesh.generate(2)
-            mesh = _tagged_mesh(gmsh, drawing, groups)
-        except DrawingError:
-            raise
-        except Exception as error:  # gmsh raises a bare Exception with its last message
-            raise DrawingError("file", f"{Path(drawing.path).name}: gmsh: "
-                               f"{gmsh_message(session.log(), error)}") from None
+    args = (drawing, eccentricity, spacing)
+    outcome = _mesh_arrays(*args) if multiprocessing.current_process().daemon else \
+        _in_child(_mesh_arrays, args, Path(drawing.path).name)
+    if outcome[0] == "error":
+        raise DrawingError(*outcome[1:])
+    mesh = TaggedMesh(*outcome[1:3], outcome[3], drawing.table(), outcome[4])
     _check_size(drawing, mesh.n_elements, "elements")
     _check_films(drawing, mesh)
     return mesh
+
+
+def _mesh_arrays(drawing, eccentricity, spacing):
+    """("mesh", points, triangles, tags, far_boundary) of the drawing at e, or ("error",
+    field, message): plain data, which crosses a process boundary."""
+    values = drawing.parameters(eccentricity)
+    session = _Session(values)
+    try:
+        with session as gmsh:
+            try:
+                _load(gmsh, drawing, values)
+                groups = _physical_groups(gmsh)
+                _check_roles(gmsh, drawing, groups)
+                if not drawing.is_mesh:
+                    _set_sizes(gmsh, drawing, groups, eccentricity, spacing)
+                    gmsh.model.mesh.generate(2)
+                return ("mesh",) + _arrays(gmsh, drawing, groups)
+            except DrawingError:
+                raise
+            except Exception as error:  # gmsh raises a bare Exception with its last message
+                raise DrawingError("file", f"{Path(drawing.path).name}: gmsh: "
+                                   f"{gmsh_message(session.log(), error)}") from None
+    except DrawingError as error:
+        return ("error", error.field, error.message)
+
+
+def _in_child(function, args, name):
+    """``function(*args)`` in a child process (fork where there is one)."""
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    receive, send = context.Pipe(duplex=False)
+    child = context.Process(target=_child, args=(send, function, args))
+    child.start()
+    send.close()
+    try:
+        return receive.recv()
+    except EOFError:
+        child.join()
+        return ("error", "file", f"{name}: gmsh stopped without an answer (exit status "
+                f"{child.exitcode})")
+    finally:
+        receive.close()
+        child.join()
+
+
+def _child(send, function, args):
+    try:
+        send.send(function(*args))
+    except Exception as error:  # e.g. a Python drawing script's own error
+        send.send(("error", "file", _shorten(f"{type(error).__name__}: {error}")))
+    finally:
+        send.close()
 
 
 def _physical_groups(gmsh):
@@ -241,7 +290,7 @@ def _physical_groups(gmsh):
     return groups
 
 
-def _check_roles(drawing, groups):
+def _check_roles(gmsh, drawing, groups):
     surfaces = {name for dim, name in groups if dim == 2}
     for name in sorted(surfaces - set(drawing.regions)):
         raise DrawingError("materials", f"physical group {name} of {Path(drawing.path).name} "
@@ -254,15 +303,10 @@ def _check_roles(drawing, groups):
                            f"curve of {Path(drawing.path).name}")
     if not drawing.is_mesh:
         grouped = {t for (dim, _), tags in groups.items() if dim == 2 for t in tags}
-        loose = [t for _, t in gmsh_entities(2) if t not in grouped]
+        loose = [t for _, t in gmsh.model.getEntities(2) if t not in grouped]
         if loose:
             raise DrawingError("materials", f"surface {loose[0]} of {Path(drawing.path).name} "
                                "is in no physical group")
-
-
-def gmsh_entities(dim):
-    import gmsh
-    return gmsh.model.getEntities(dim)
 
 
 def estimated_elements(area, h):
@@ -278,9 +322,8 @@ def _check_size(drawing, elements, what):
 
 def _set_sizes(gmsh, drawing, groups, eccentricity, spacing):
     """Size spacing.h inside the damper (every region that is not air), growing by
-    ``spacing.growth`` per element away from it, and thickness / film_layers on every point of
-    a film's boundary; refuse above the element bound, estimated from the areas before gmsh
-    meshes."""
+    ``spacing.growth - 1`` per unit distance away from it, and thickness / film_layers inside
+    each film; refuse above the element bound, estimated from the areas before gmsh meshes."""
     unit, h, slope = drawing.length_unit, spacing.h, spacing.growth - 1.0
     gmsh.option.setNumber("Mesh.Algorithm", 6)  # Frontal-Delaunay: well-shaped triangles
     solid = [t for name, region in drawing.regions.items() if region.material != "air"
@@ -291,13 +334,12 @@ def _set_sizes(gmsh, drawing, groups, eccentricity, spacing):
     estimate = sum(estimated_elements(_area(gmsh, t, unit), h) for t in solid)
     # air: a size h + slope d at distance d from a boundary of length P holds about
     # P / (slope h) elements per unit of the triangle density
-    perimeter = sum(gmsh.model.occ.getMass(1, c) if _is_occ(gmsh, 1, c) else 0.0
-                    for c in curves) * unit
+    perimeter = sum(_length(gmsh, c, unit) for c in curves)
     estimate += _TRIANGLES_PER_H2 * perimeter / (slope * h)
     for name, region in drawing.regions.items():
         if not region.is_film:
             continue
-        thickness = drawing.film_thickness(region, eccentricity)
+        thickness = film_thickness(drawing.clearance, region.film_normal, eccentricity)
         if not thickness > 0:
             raise DrawingError("eccentricity_parameter", f"film {name} closes at e = "
                                f"{eccentricity * 1e3:.6g} mm")
@@ -340,6 +382,14 @@ def _constant_field(gmsh, surfaces, size):
     return constant
 
 
+def _length(gmsh, tag, unit):
+    """Length of curve ``tag``, m: exact for OpenCASCADE, else its bounding box's diagonal."""
+    if _is_occ(gmsh, 1, tag):
+        return gmsh.model.occ.getMass(1, tag) * unit
+    x0, y0, _, x1, y1, _ = gmsh.model.getBoundingBox(1, tag)
+    return math.hypot(x1 - x0, y1 - y0) * unit
+
+
 def _is_occ(gmsh, dim, tag):
     return (dim, tag) in gmsh.model.occ.getEntities(dim)
 
@@ -353,8 +403,9 @@ def _area(gmsh, tag, unit):
     return (x1 - x0) * (y1 - y0) * unit ** 2
 
 
-def _tagged_mesh(gmsh, drawing, groups):
-    """Triangles of every physical surface with their region tags, nodes renumbered from 0."""
+def _arrays(gmsh, drawing, groups):
+    """(points, triangles, tags, far_boundary) of every physical surface's triangles with
+    their region tags, nodes renumbered from 0 (see TaggedMesh)."""
     table = drawing.table()
     tag_of = {region.name: t for t, region in table.regions.items()}
     triangles, tags = [], []
@@ -385,7 +436,7 @@ def _tagged_mesh(gmsh, drawing, groups):
             edges += [np.asarray(n, dtype=np.int64).reshape(-1, 2) for n in nodes]
         edges = np.vstack(edges)
         far = np.searchsorted(used, edges).T
-    return TaggedMesh(points, triangles.T.copy(), tags, table, far)
+    return points, triangles.T.copy(), tags, far
 
 
 def _counter_clockwise(points, triangles):

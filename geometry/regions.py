@@ -50,6 +50,12 @@ FILM_OUTWARD = {FILM_TOP: +1.0, FILM_BOTTOM: -1.0}
 FILM_NAME = {FILM_TOP: "top", FILM_BOTTOM: "bottom"}
 
 
+def film_thickness(clearance, normal, eccentricity):
+    """Thickness (m) of the film of outward unit normal ``normal`` when the inner assembly is
+    displaced by ``eccentricity`` (m) along +y: c - e n_y (top film c - e, bottom c + e)."""
+    return clearance - eccentricity * normal[1]
+
+
 # --- The region table: what each tag of a mesh is, for the built-in section or a user's drawing.
 
 

@@ -174,8 +174,35 @@ def test_a_drawing_gmsh_cannot_read_gives_its_message_shortened(tmp_path, capsys
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "gmsh" in err and "syntax error" in err, err
     assert not out.exists()
+    # gmsh's parser stays broken after a syntax error in the process that met it: mrcal's
+    # runs in a child process, so the next drawing still meshes
+    assert drawing_of(study_of("c_core")).mesh_at(0.0, COARSE).n_elements > 0
 
 
 def _toml(value):
     from mrcal.config.study import _toml_value
     return _toml_value(value)
+
+
+# --------------------------------------------------------------------------- configuration
+
+
+def test_the_role_map_round_trips_through_the_written_configuration():
+    import tomllib
+
+    study = study_of("central_coil")
+    again = Study.defaults().updated(tomllib.loads(study.to_toml()))
+    assert again.hash() == study.hash()
+    assert again.si("drawing")["coils"]["coil_bottom"] == {"turns": 240, "sign": -1}
+
+
+def test_a_study_varies_a_gmsh_parameter_and_calibrates_each_value(monkeypatch):
+    from mrcal.studies.spec import parse_study_file
+    from mrcal.studies.work import upstream_hash
+
+    monkeypatch.chdir(ROOT)  # geometry.file of the example is relative to the repository
+    spec = parse_study_file(GEOMETRIES / "pole_width_study.toml", ["mesh.resolution=0.4"])
+    points = [study for _, _, study in spec.studies()]
+    widths = [drawing_of(s).parameters(0.0)["pole_width_mm"] for s in points]
+    assert widths == pytest.approx([10.0, 14.0])
+    assert len({upstream_hash(s, spec.quick) for s in points}) == 2  # two calibrations

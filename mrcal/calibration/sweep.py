@@ -20,7 +20,7 @@ from fem import MagnetostaticProblem, TangentFactors
 from fem.linear_solver import factorized_solve
 from geometry import GeometryError
 from geometry.errors import mm
-from geometry.regions import BUILT_IN, FILM_NAME
+from geometry.regions import BUILT_IN, FILM_NAME, film_thickness
 from mrcal.io.progress import progress
 
 REFERENCE_CURRENT = 1.0  # A; the one solve that linear materials scale to every current
@@ -288,12 +288,6 @@ def induction_table(results, sweep, reference=None):
     if reference is not None:
         names += ("B_linear_reference_T",)
     return {name: np.array([row[k] for row in rows]) for k, name in enumerate(names)}
-
-
-def film_thickness(clearance, normal, eccentricity):
-    """Thickness (m) of the film of outward normal ``normal`` when the inner assembly is
-    displaced by ``eccentricity`` (m) along +y: c - e n_y (top film c - e, bottom c + e)."""
-    return clearance - eccentricity * normal[1]
 
 
 def film_label(regions, tag):

@@ -59,6 +59,8 @@ _FIELD_KEYS = {"file": ("geometry", "file"), "max_elements": ("limits", "max_ele
 
 
 def _key(study, name):
+    if name == "constants":
+        return "drawing.constant_*_name"
     section, field = _FIELD_KEYS.get(name, ("drawing", name))
     return study.key(section, field) if field in study.schema[section] else f"{section}.{name}"
 
