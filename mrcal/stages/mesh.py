@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from geometry.drawing import Drawing
+from geometry.errors import mm
 from geometry.export import MSH_PHYSICAL_OFFSET, to_meshio, write_mesh, write_meshio
 from geometry.regions import FILM_BOTTOM, FILM_TOP, NAMES
 from mrcal.io.output import save_figure, write_json
@@ -18,6 +20,7 @@ from mrcal.io.folder import record_written, result_folder
 from mrcal.io.provenance import write_run_info
 from mrcal.config.schema.drawing import check_drawing, drawing_of
 from mrcal.config.schema.magnetics import section_of, spacing_of
+from mrcal.errors import ConfigError
 from mrcal.stages import COMMANDS
 
 log = logging.getLogger("mrcal")
@@ -131,7 +134,7 @@ class MeshResult:
 
     @property
     def is_drawing(self):
-        return "drawing" in self.summary
+        return isinstance(self.section, Drawing)
 
     def figures(self):
         """``{file name: Figure}``: the tagged section (paper fig. 4) and a film zoom."""
@@ -177,8 +180,15 @@ def mesh(study, options=MeshOptions()):
 
 def check(study, options):
     """Every input error of ``mesh`` (the eccentricity option) before anything is written."""
-    if drawing_of(study) is None:
+    drawing = drawing_of(study)
+    if drawing is None:
         section_of(study, eccentricity=options.eccentricity, label="--eccentricity-mm")
+    elif not abs(options.eccentricity) < drawing.clearance:
+        raise ConfigError(f"--eccentricity-mm: |e| = {mm(abs(options.eccentricity))} must be "
+                          f"below the clearance {mm(drawing.clearance)} (the film would close)")
+    elif options.eccentricity and not drawing.eccentricity_parameter:
+        raise ConfigError(f"--eccentricity-mm: {drawing.path.name} has no "
+                          f"{study.key('drawing', 'eccentricity_parameter')} to set")
 
 
 def options_from(args):
