@@ -91,6 +91,17 @@ class Drawing:
             raise DrawingError("eccentricity_parameter", f"{path}: a .msh is one position; "
                                "it has no parameter to set")
 
+    def digest(self):
+        """SHA-256 of the drawing file (hex, 16 characters): what a result was computed from."""
+        import hashlib
+        return hashlib.sha256(Path(self.path).read_bytes()).hexdigest()[:16]
+
+    def record(self):
+        """The drawing as a JSON-ready record: its file, digest and gmsh parameters."""
+        return {"file": str(self.path), "sha256": self.digest(),
+                "eccentricity_parameter": self.eccentricity_parameter,
+                "constants_m": dict(self.constants), "length_unit_m": self.length_unit}
+
     @property
     def is_mesh(self):
         return Path(self.path).suffix == ".msh"

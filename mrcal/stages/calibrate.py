@@ -240,6 +240,7 @@ def calibration_record(calibration):
                                              float(table["film_thickness_m"].max())],
                   "points": int(table["current_A"].size)},
         "averaging": AVERAGING,
+        **({"drawing": c.section.record()} if isinstance(c.section, Drawing) else {}),
         **_materials_record(c),
         "config_hash": c.study.hash(*SECTIONS),
         "timings_s": {"mesh": sum(r.time_mesh_s for r in c.positions),

@@ -62,7 +62,7 @@ def drawing_summary(tagged_mesh, drawing):
                        tagged_mesh.triangles[[2, 0]]])
     lengths = np.hypot(*(x[:, edges[0]] - x[:, edges[1]])).reshape(3, -1).mean(axis=0)
     return {"elements": tagged_mesh.n_elements, "nodes": tagged_mesh.n_nodes,
-            "dofs_P2": p2_dof_count(tagged_mesh), "drawing": str(drawing.path),
+            "dofs_P2": p2_dof_count(tagged_mesh), "drawing": drawing.record(),
             "elements_per_region": {table[t].name: int(np.sum(tagged_mesh.tags == t))
                                     for t in table},
             "film_mean_edge_m": {table[t].name: float(lengths[tagged_mesh.tags == t].mean())

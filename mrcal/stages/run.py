@@ -13,6 +13,7 @@ import logging
 import time
 from pathlib import Path
 
+from mrcal.config.schema.drawing import drawing_of
 from mrcal.stages import calibrate, campbell, compare, mesh, simulate
 
 from mrcal.io.folder import clear_folder, result_folder, verify
@@ -93,11 +94,6 @@ def options_from(args):
     return RunOptions(quick=bool(args.quick), resume=bool(args.resume), argv=tuple(args.argv))
 
 
-def drawing_digest(study):
-    """SHA-256 of the study's drawing file (geometry.file)."""
-    return hashlib.sha256(Path(study.si("geometry")["file"]).read_bytes()).hexdigest()[:16]
-
-
 def stage_hash(study, stage, hashes, quick):
     """Input hash of ``stage``: its sections, the upstream stage hashes, and the quick flag."""
     parts = {
@@ -105,8 +101,9 @@ def stage_hash(study, stage, hashes, quick):
         "needs": {name: hashes[name] for name in stage.needs},
         "quick": bool(quick),
     }
-    if "drawing" in stage.sections and study.si("geometry")["file"]:
-        parts["drawing_sha256"] = drawing_digest(study)  # an edited drawing reruns the stage
+    drawing = drawing_of(study) if "drawing" in stage.sections else None
+    if drawing is not None:
+        parts["drawing_sha256"] = drawing.digest()  # an edited drawing reruns the stage
     text = json.dumps(parts, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
