@@ -29,6 +29,7 @@ _TRIANGLES_PER_H2 = 1.5 * 4 / math.sqrt(3)
 # gmsh log lines that say what went wrong (errors first, then warnings)
 _LOG_LEVELS = ("Error", "Warning")
 MESSAGE_CHARS = 160
+_FACING = math.cos(math.radians(45))  # an edge faces +n or -n within 45 degrees
 
 
 class DrawingError(GeometryError):
@@ -149,7 +150,8 @@ class _Session:
     finalised (gmsh is a process-wide singleton)."""
 
     def __init__(self, values):
-        self.argv = ["gmsh"] + [a for n, v in values.items() for a in ("-setnumber", n, repr(float(v)))]
+        self.argv = ["gmsh"] + [a for n, v in values.items()
+                                for a in ("-setnumber", n, repr(float(v)))]
 
     def __enter__(self):
         import gmsh
@@ -235,7 +237,7 @@ def mesh_drawing(drawing, eccentricity, spacing):
         raise DrawingError(*outcome[1:])
     mesh = TaggedMesh(*outcome[1:3], outcome[3], drawing.table(), outcome[4])
     _check_size(drawing, mesh.n_elements, "elements")
-    _check_films(drawing, mesh)
+    _check_films(mesh)
     return mesh
 
 
@@ -451,6 +453,7 @@ def _arrays(gmsh, drawing, groups):
 
 
 def _counter_clockwise(points, triangles):
+    """``triangles`` (n, 3) with the clockwise ones' last two vertices swapped."""
     x, y = points[:, triangles]
     area2 = (x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0])
     flipped = triangles.copy()
@@ -481,15 +484,17 @@ def boundary_neighbours(mesh, tag):
     return normals, across[index[own_edges]]
 
 
-def _check_films(drawing, mesh):
-    """Every film must touch a magnetic material across both faces (along +n and -n)."""
+def _check_films(mesh):
+    """Every film must touch a magnetic material across both faces: the boundary edges whose
+    outward normal is within 45 degrees of +n (outer face) and of -n (inner face)."""
     table = mesh.regions
     for tag, normal in table.films().items():
         normals, across = boundary_neighbours(mesh, tag)
         facing = np.asarray(normal) @ normals
-        for side, faces in (("outer", facing > 0.7), ("inner", facing < -0.7)):
+        for side, faces in (("outer", facing > _FACING), ("inner", facing < -_FACING)):
             materials = {table[t].material if t >= 0 else "boundary" for t in across[faces]}
             if not materials & set(MAGNETIC):
+                touched = ", ".join(sorted(materials)) or "nothing"
                 raise DrawingError("films", f"film {table[tag].name} does not touch steel on "
-                                   f"its {side} face (it touches {', '.join(sorted(materials)) or 'nothing'}); "
-                                   "check the group and its outward normal")
+                                   f"its {side} face (it touches {touched}); check the group "
+                                   "and its outward normal")

@@ -386,7 +386,8 @@ def _message(error):
 
 def _toml_value(value):
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
+        entries = (f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items())
+        return "{" + ", ".join(entries) + "}"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
