@@ -206,3 +206,13 @@ def test_a_study_varies_a_gmsh_parameter_and_calibrates_each_value(monkeypatch):
     widths = [drawing_of(s).parameters(0.0)["pole_width_mm"] for s in points]
     assert widths == pytest.approx([10.0, 14.0])
     assert len({upstream_hash(s, spec.quick) for s in points}) == 2  # two calibrations
+
+
+def test_the_built_in_film_labels_survive_a_process_boundary():
+    """A parallel sweep's meshes come back pickled: their region table is a copy."""
+    import pickle
+
+    from geometry.regions import BUILT_IN, FILM_TOP
+    from mrcal.calibration.sweep import film_label
+
+    assert film_label(pickle.loads(pickle.dumps(BUILT_IN)), FILM_TOP) == "top"

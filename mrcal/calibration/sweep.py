@@ -291,8 +291,9 @@ def induction_table(results, sweep, reference=None):
 
 
 def film_label(regions, tag):
-    """The "film" column: top / bottom for the built-in section, else the group's name."""
-    return FILM_NAME[tag] if regions is BUILT_IN else regions[tag].name
+    """The "film" column: top / bottom for the built-in section, else the group's name (by
+    equality: a table that came back from a sweep process is a copy)."""
+    return FILM_NAME[tag] if regions == BUILT_IN else regions[tag].name
 
 
 def peak_inductions(result, currents):
