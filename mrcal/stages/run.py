@@ -13,6 +13,7 @@ import logging
 import time
 from pathlib import Path
 
+from mrcal.config.schema.drawing import drawing_of
 from mrcal.stages import calibrate, campbell, compare, mesh, simulate
 
 from mrcal.io.folder import clear_folder, result_folder, verify
@@ -60,9 +61,10 @@ class Stage:
 
 
 STAGES = (
-    Stage("mesh", ("geometry", "materials", "mesh", "outputs"),
+    Stage("mesh", ("geometry", "drawing", "materials", "mesh", "outputs"),
           options=lambda run, out: mesh.MeshOptions(quick=run.quick)),
-    Stage("calibrate", ("geometry", "materials", "mesh", "sweep", "outputs"), ("mesh",),
+    Stage("calibrate", ("geometry", "drawing", "materials", "mesh", "sweep", "outputs"),
+          ("mesh",),
           options=lambda run, out: calibrate.CalibrateOptions(quick=run.quick)),
     Stage("compare", (), ("calibrate",),
           options=lambda run, out: compare.CompareOptions(
@@ -99,6 +101,9 @@ def stage_hash(study, stage, hashes, quick):
         "needs": {name: hashes[name] for name in stage.needs},
         "quick": bool(quick),
     }
+    drawing = drawing_of(study) if "drawing" in stage.sections else None
+    if drawing is not None:
+        parts["drawing_sha256"] = drawing.digest()  # an edited drawing reruns the stage
     text = json.dumps(parts, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
