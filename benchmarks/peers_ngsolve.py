@@ -2,6 +2,11 @@
 
     python benchmarks/peers_ngsolve.py                       # about 200k and 800k unknowns
     python benchmarks/peers_ngsolve.py --unknowns 2e5        # one size
+    python benchmarks/peers_ngsolve.py --hand-path 828e9d4   # and the former hand-written path
+
+``--hand-path REV`` adds a third code in the same run: mrcal's hand-written P2 assembly of
+commit REV (before the FEM came back onto scikit-fem, issue 19), taken out of git with
+``git archive`` into a temporary folder and driven in a subprocess on the same mesh.
 
 NGSolve is an optional benchmark extra (``pip install mrcal-sfd[bench]``); the package never
 imports it. Both codes solve the same discrete problem: the default section at the extreme
@@ -16,8 +21,8 @@ For each size it prints, measured in one run:
     (basis, element matrices, sparsity pattern, ordering), against NGSolve's H1 space and
     BilinearForm / LinearForm assembly on the exported mesh (the export itself is not counted);
   * solve: factorisation and solve, each;
-  * assembly + solve, and the ratios mrcal / NGSolve (targets of issue 15: assembly <= 1.5x,
-    assembly + solve at 800k unknowns <= 1.0x);
+  * assembly + solve, and the ratios mrcal / NGSolve (targets of issue 19: assembly <= 1.5x,
+    assembly + solve <= 1.2x, at 200k and 800k unknowns);
   * the film means of |B| of both, and their largest relative difference: both integrate with
     the same 3-point rule on the same P2 space, so they differ by round-off of the two solvers
     (at most about 1e-8 expected: the steel/air reluctivity contrast of 2000 conditions both).
@@ -25,9 +30,13 @@ For each size it prints, measured in one run:
 
 import argparse
 import contextlib
+import json
 import os
 import pathlib
+import subprocess
 import sys
+import tarfile
+import tempfile
 import time
 
 import numpy as np
@@ -183,10 +192,14 @@ def resolution_for(unknowns, section):
     return resolution
 
 
-def compare_at(unknowns, materials, repeat):
-    """Both codes on one mesh of about ``unknowns`` unknowns; prints one block of figures."""
+def compare_at(unknowns, materials, repeat, hand_path=None):
+    """Both codes on one mesh of about ``unknowns`` unknowns; prints one block of figures.
+
+    ``hand_path`` (a folder holding an earlier mrcal) adds that code's figures on the same mesh.
+    """
     section = section_example(EXTREME)
-    mesh = mesh_section(section, MeshSpacing(resolution=resolution_for(unknowns, section)))
+    resolution = resolution_for(unknowns, section)
+    mesh = mesh_section(section, MeshSpacing(resolution=resolution))
     density = section.current_density_per_ampere
     start = time.perf_counter()
     ng_mesh, order = netgen_mesh(mesh)
@@ -205,15 +218,70 @@ def compare_at(unknowns, materials, repeat):
     print(f"   factorisation: mrcal {our_factor:.3f} s | NGSolve {ng_factor:.3f} s; solve: mrcal "
           f"{our_solve * 1e3:.0f} ms | NGSolve {ng_solve * 1e3:.0f} ms")
     print(f"   assembly + solve: mrcal {our_total:.3f} s | NGSolve {ng_total:.3f} s | ratio "
-          f"{our_total / ng_total:.2f}x (target at 800k unknowns <= 1.0x)")
+          f"{our_total / ng_total:.2f}x (target <= 1.2x)")
     films = ", ".join(f"{FILM_NAME[t]} {ours[t][0]:.9f} / {theirs[t]:.9f} T" for t in ours)
     print(f"   film mean |B| at 1 A, mrcal / NGSolve: {films}; largest relative difference "
           f"{difference:.1e} (at most about 1e-8 expected)", flush=True)
-    return {"unknowns": field.n_dofs, "ratio_assembly": our_assembly / ng_assembly,
-            "ratio_total": our_total / ng_total, "film_difference": difference}
+    row = {"unknowns": field.n_dofs, "ratio_assembly": our_assembly / ng_assembly,
+           "ratio_total": our_total / ng_total, "film_difference": difference}
+    if hand_path is not None:
+        hand = run_hand_path(hand_path, resolution, repeat)
+        hand_total = hand["assembly"] + hand["factor"] + hand["solve"]
+        hand_films = max(abs(ours[t][0] - hand["films"][str(t)]) / hand["films"][str(t)]
+                         for t in FILM_OUTWARD)
+        print(f"   the hand-written path ({hand['n_dofs']} dofs): assembly {hand['assembly']:.3f}"
+              f" s (ratio to NGSolve {hand['assembly'] / ng_assembly:.2f}x, scikit-fem / hand "
+              f"{our_assembly / hand['assembly']:.2f}x); factorisation {hand['factor']:.3f} s; "
+              f"solve {hand['solve'] * 1e3:.0f} ms; assembly + solve {hand_total:.3f} s (ratio "
+              f"to NGSolve {hand_total / ng_total:.2f}x, scikit-fem / hand "
+              f"{our_total / hand_total:.2f}x); film means differ from scikit-fem's by "
+              f"{hand_films:.1e}", flush=True)
+        row.update(hand_assembly=hand["assembly"], hand_total=hand_total)
+    return row
 
 
-def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3):
+HAND_DRIVER = """
+import json, sys
+sys.path[:0] = [sys.argv[1], sys.argv[1] + '/benchmarks']
+from threadpoolctl import threadpool_limits
+from fem import Materials
+from geometry import MeshSpacing, mesh_section, section_example
+from peers_ngsolve import EXTREME, mrcal_solve
+section = section_example(EXTREME)
+mesh = mesh_section(section, MeshSpacing(resolution=float(sys.argv[2])))
+with threadpool_limits(limits=1):
+    field, assembly, factor, solve = mrcal_solve(mesh, Materials(),
+                                                 section.current_density_per_ampere,
+                                                 int(sys.argv[3]))
+print(json.dumps({'n_dofs': int(field.n_dofs), 'assembly': assembly, 'factor': factor,
+                  'solve': solve,
+                  'films': {str(t): m[0] for t, m in field.film_means().items()}}))
+"""
+
+
+@contextlib.contextmanager
+def checked_out(revision):
+    """A temporary folder holding mrcal's packages at ``revision`` (git archive; no worktree)."""
+    root = pathlib.Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory() as folder:
+        archive = pathlib.Path(folder) / "hand.tar"
+        subprocess.run(["git", "-C", str(root), "archive", "-o", str(archive), revision,
+                        "fem", "geometry", "benchmarks"], check=True)
+        with tarfile.open(archive) as tar:
+            tar.extractall(folder, filter="data")
+        yield folder
+
+
+def run_hand_path(folder, resolution, repeat):
+    """The earlier mrcal in ``folder`` on the mesh of ``resolution``: its times and film means."""
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder}
+    out = subprocess.run([sys.executable, "-c", HAND_DRIVER, folder, repr(resolution),
+                          str(repeat)], check=True, capture_output=True, text=True, env=env)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3, hand_path=None,
+                           ngsolve_threads=1):
     """mrcal against NGSolve (1 thread, P2, sparse Cholesky) on mrcal's meshes; prints figures.
 
     Parameters
@@ -225,6 +293,11 @@ def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3):
     repeat : int
         Each assembly is timed as the best of ``repeat`` (the machines are shared and noisy);
         the factorisations and solves once.
+    hand_path : str, optional
+        A git revision of mrcal whose FEM is timed too, on the same meshes (see the module
+        docstring); e.g. 828e9d4, the last one with the hand-written P2 assembly.
+    ngsolve_threads : int
+        NGSolve's task threads (mrcal's assembly runs on fem.forms.ASSEMBLY_THREADS).
 
     Returns
     -------
@@ -238,13 +311,20 @@ def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3):
         print("NGSolve comparison skipped: ngsolve is not installed "
               "(pip install 'mrcal-sfd[bench]')")
         return None
-    ngsolve.SetNumThreads(1)
+    from fem.forms import ASSEMBLY_THREADS
+
+    ngsolve.SetNumThreads(ngsolve_threads)
     materials = materials or Materials()
-    print(f"mrcal against NGSolve {ngsolve.__version__} (1 thread, P2, sparse Cholesky), "
-          f"default section at eccentricity {EXTREME * 1e3:.2f} mm; load average "
+    print(f"mrcal (scikit-fem, assembly on {ASSEMBLY_THREADS} threads) against NGSolve "
+          f"{ngsolve.__version__} ({ngsolve_threads} thread(s), P2, sparse Cholesky), default "
+          f"section at eccentricity {EXTREME * 1e3:.2f} mm; load average "
           f"{', '.join(f'{x:.2f}' for x in os.getloadavg())} on {os.cpu_count()} cores")
-    with one_blas_thread():
-        return [compare_at(n, materials, repeat) for n in unknowns]
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(one_blas_thread())
+        folder = None if hand_path is None else stack.enter_context(checked_out(hand_path))
+        if folder is not None:
+            print(f"   and mrcal's hand-written FEM of commit {hand_path} (a subprocess)")
+        return [compare_at(n, materials, repeat, folder) for n in unknowns]
 
 
 @contextlib.contextmanager
@@ -265,8 +345,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--unknowns", type=float, nargs="+", default=[2e5, 8e5])
     parser.add_argument("--repeat", type=int, default=3, help="assemblies timed (best of)")
+    parser.add_argument("--hand-path", metavar="REV", default=None,
+                        help="also time the FEM of this git revision (e.g. 828e9d4)")
+    parser.add_argument("--ngsolve-threads", type=int, default=1)
     args = parser.parse_args()
-    run_ngsolve_comparison(args.unknowns, repeat=args.repeat)
+    run_ngsolve_comparison(args.unknowns, repeat=args.repeat, hand_path=args.hand_path,
+                           ngsolve_threads=args.ngsolve_threads)
 
 
 if __name__ == "__main__":

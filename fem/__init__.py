@@ -1,5 +1,6 @@
 """Magnetostatic FEM (scikit-fem, P2) of the damper cross-section and its post-processing.
 
+The mesh, basis, forms and assembly are scikit-fem's (fem.mesh, fem.forms, fem.formulation);
 scikit-fem objects stay inside this package: results are plain arrays (FieldSolution).
 Materials are objects evaluated at the quadrature points: LinearMaterial (the paper's model)
 and BHCurve (saturating, solved by Newton's method); BH_CURVES is the built-in library.

@@ -14,7 +14,6 @@ wheels was measured only about 1.3x faster at 800k unknowns, too little for a se
 A solver factory is any callable ``(matrix, ordered) -> (b -> x)``.
 """
 
-import numpy as np
 from scipy.sparse.linalg import splu, spsolve
 
 _SPD = {"options": {"SymmetricMode": True}, "diag_pivot_thresh": 0.0}
@@ -39,41 +38,3 @@ def default_spsolve(matrix, ordered=False):
     """scipy's default spsolve as a solver factory (the benchmark baseline; ``ordered`` ignored)."""
     csr = matrix.tocsr()
     return lambda b: spsolve(csr, b)
-
-
-def preconditioned_cg(matrix, rhs, precondition, rtol, max_iterations):
-    """Conjugate gradients on the SPD ``matrix`` with the preconditioner ``precondition``.
-
-    Parameters
-    ----------
-    matrix : scipy.sparse matrix, shape (n, n)
-    rhs : ndarray, shape (n,)
-    precondition : callable
-        r -> M^-1 r, e.g. the solve of a factorisation of a nearby matrix.
-    rtol : float
-        Stop when ||rhs - matrix x|| <= rtol ||rhs||.
-    max_iterations : int
-
-    Returns
-    -------
-    x : ndarray or None
-        The solution, None when ``max_iterations`` did not reach ``rtol``.
-    iterations : int
-        Iterations taken.
-    """
-    x = np.zeros_like(rhs)
-    r = rhs.copy()
-    bound = rtol * np.linalg.norm(rhs)
-    z = precondition(r)
-    d, rz = z.copy(), float(r @ z)
-    for k in range(1, max_iterations + 1):
-        ad = matrix @ d
-        alpha = rz / float(d @ ad)
-        x += alpha * d
-        r -= alpha * ad
-        if np.linalg.norm(r) <= bound:
-            return x, k
-        z = precondition(r)
-        rz, previous = float(r @ z), rz
-        d = z + (rz / previous) * d
-    return None, max_iterations

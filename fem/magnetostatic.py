@@ -1,43 +1,33 @@
 """Magnetostatics of one geometry at one current: -div(nu grad A) = J, A = 0 on the far boundary.
 
-P2 Lagrange elements (docs/theory.md §1). The reluctivity is evaluated at the quadrature points
-from each region's material object (fem.materials) and the weak forms come from a formulation
-object (fem.formulation.Planar). ``MagnetostaticProblem`` solves at any current and returns a
-``FieldSolution`` of plain arrays; scikit-fem objects stay inside this package. When every
-material is linear, ``solve_currents`` solves once and scales (exact); otherwise each current is
-solved by Newton's method (fem.newton).
+P2 Lagrange elements on scikit-fem (docs/theory.md §1, §1.5): the mesh, basis and named regions
+of fem.mesh, the weak forms of a formulation object (fem.formulation.Planar; fem.forms) with the
+reluctivity evaluated at the quadrature points from each region's material object
+(fem.materials) and passed to the forms as fields, and the interior system of fem.system.
+``MagnetostaticProblem`` solves at any current and returns a ``FieldSolution`` of plain arrays;
+scikit-fem objects stay inside this package. When every material is linear, ``solve_currents``
+solves once and scales (exact); otherwise each current is solved by Newton's method
+(fem.newton).
 """
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
-from skfem import Basis, ElementTriP2, MeshTri
+from skfem import DiscreteField
 
-from fem.formulation import Planar, Quadrature
+from fem.formulation import Planar
 from fem.induction import element_mean_induction, film_means, peak_induction
 from fem.linear_solver import factorized_solve
 from fem.materials import current_density, material_groups, region_materials, reluctivity
+from fem.mesh import FAR, basis_of, p2_basis, p2_dof_count, p2_dofs, skfem_mesh
 from fem.newton import NewtonSettings, solve_nonlinear
-from fem.p2_space import P2Space
 from fem.system import InteriorSystem
 from geometry.regions import BUILT_IN, RegionTable
 
-
-def p2_basis(tagged_mesh):
-    """Quadratic Lagrange basis on a geometry.TaggedMesh (3-point rule, exact for P0 data)."""
-    mesh = MeshTri(np.ascontiguousarray(tagged_mesh.points),
-                   np.ascontiguousarray(tagged_mesh.triangles))
-    return Basis(mesh, ElementTriP2(), intorder=2)
-
-
-def p2_space(tagged_mesh):
-    """The P2 dof numbering of a geometry.TaggedMesh (scikit-fem's, built without a basis)."""
-    return P2Space.of(tagged_mesh.points, tagged_mesh.triangles)
-
-
-def p2_dof_count(tagged_mesh):
-    """Number of P2 degrees of freedom of a mesh (vertices plus edges)."""
-    return p2_space(tagged_mesh).n_dofs
+p2_space = p2_dofs  # the name fem.export knows
+__all__ = ["FieldSolution", "MagnetostaticProblem", "p2_basis", "p2_dof_count", "p2_space",
+           "scaled_field", "solve_section"]
 
 
 @dataclass(frozen=True)
@@ -135,7 +125,8 @@ class MagnetostaticProblem:
     solver : callable, optional
         Factory (matrix, ordered) -> solve function, see fem.linear_solver.
     system : fem.system.InteriorSystem, optional
-        Pattern and ordering of another mesh of the same topology, reused when it fits.
+        Dof numbering, far boundary and summation pattern of another mesh of the same topology
+        (a sweep), reused when it fits.
     signs : mapping of int to float, optional
         Current direction per coil tag; default the coils of the mesh's region table.
     newton : fem.newton.NewtonSettings, optional
@@ -145,6 +136,11 @@ class MagnetostaticProblem:
     tangents : fem.newton.TangentFactors, optional
         Factorisations kept across the Newton steps of this and neighbouring problems of the
         same system (a sweep); default: every Newton step factorises its tangent.
+
+    Attributes
+    ----------
+    basis : skfem.CellBasis
+        The P2 basis (fem.mesh): regions are the subdomains of ``basis.mesh`` by name.
     """
 
     def __init__(self, tagged_mesh, materials, density_per_ampere, formulation=None,
@@ -154,62 +150,94 @@ class MagnetostaticProblem:
         self.formulation = formulation or Planar()
         self.newton = newton or NewtonSettings()
         self.position = position
-        space = p2_space(tagged_mesh)
-        self.quadrature = Quadrature.of_space(tagged_mesh.points, space)
-        self._vertex_dofs = np.arange(space.n_vertices)
+        self.basis, self.system = self._discretise(tagged_mesh, system)
         self.tags = tagged_mesh.tags
         self.regions = tagged_mesh.regions
         self.materials = material_groups(
             self.tags, region_materials(materials, self.regions.materials()))
         self.is_linear = all(m.is_linear for m, _ in self.materials)
         self.solver = solver
-        self.measure = self.formulation.measure(self.quadrature)
+        self.measure = self.formulation.measure(self.basis)
         signs = self.regions.coil_signs() if signs is None else signs
         turns = {t: r.turns for t, r in self.regions.regions.items()
                  if r.is_coil and r.turns is not None}
-        self._unit_load = self.formulation.load(self.quadrature, current_density(
-            self.tags, density_per_ampere, 1.0, signs, turns, self.measure.sum(axis=1)))
+        j = current_density(self.tags, density_per_ampere, 1.0, signs, turns,
+                            self.basis.dx.sum(axis=1))
+        self._unit_load = self.formulation.source.assemble(self.basis, j=self.at_points(j))
         self._linear_stiffness = None
         if self.is_linear:
-            nu, _ = reluctivity(self.materials, np.zeros_like(self.measure))
-            self._linear_stiffness = self.formulation.element_matrices(self.quadrature, nu)
+            self._linear_stiffness = self.element_matrices(self.formulation.stiffness,
+                                                           self.basis, nu=self.reluctivity()[0])
         self._tangent_parts = None
-        fits = system is not None and system.fits(self.quadrature)
-        self.system = system if fits else InteriorSystem(
-            self.quadrature, space.boundary_dofs, space.doflocs)
+
+    def _discretise(self, tagged_mesh, system):
+        """The basis of the mesh and its interior system (``system``'s when it fits)."""
+        mesh = skfem_mesh(tagged_mesh, far=system.far if system is not None else None)
+        if system is not None and system.fits(mesh.t):
+            return basis_of(mesh, system.dofs), system
+        if system is not None:  # another topology: its far facets do not apply
+            mesh = skfem_mesh(tagged_mesh)
+        basis = basis_of(mesh)
+        dirichlet = basis.get_dofs(FAR).flatten()
+        axis = self.formulation.axis_facets(mesh)
+        if axis is not None:
+            dirichlet = np.union1d(dirichlet, basis.get_dofs(axis).flatten())
+        return basis, InteriorSystem(basis, dirichlet)
 
     @property
     def n_dofs(self):
-        return self.quadrature.n_dofs
+        return self.basis.N
+
+    @cached_property
+    def points(self):
+        """Quadrature points, m, shape (2, n_elements, n_points)."""
+        return np.asarray(self.basis.global_coordinates())
+
+    def at_points(self, per_element):
+        """A P0 field (n_elements,) at the quadrature points, shape (n_elements, n_points)."""
+        return np.broadcast_to(np.asarray(per_element)[:, None], self.basis.dx.shape)
+
+    def reluctivity(self, b2=None):
+        """nu (m/H) and d nu / d(|B|^2) (m/(H T^2)) at the quadrature points at |B|^2 ``b2``
+        (T^2, default 0)."""
+        return reluctivity(self.materials, np.zeros(self.basis.dx.shape) if b2 is None else b2)
+
+    @staticmethod
+    def element_matrices(form, basis, **fields):
+        """Element matrices of a BilinearForm on ``basis``, shape (n_local, n_local, n_elements),
+        entry [j, i, e] row i and column j of element e (scikit-fem's COO data)."""
+        data = form.elemental(basis, **fields).data
+        n = basis.Nbfun
+        return data.reshape(n, n, -1)
 
     def load(self, current):
         """Load vector int J v at ``current`` (A), A."""
         return self._unit_load * current
 
-    def tangent_entries(self, nu, dnu, grad_a):
-        """Element entries of Newton's tangent (see Planar.element_matrices) at the reluctivity
-        ``nu``, its derivative ``dnu`` and grad A at the quadrature points.
+    def tangent_matrices(self, nu, dnu, a):
+        """Element matrices of Newton's tangent (fem.forms.tangent) at the reluctivity ``nu``,
+        its derivative ``dnu`` and the potential ``a`` (DiscreteField) at the quadrature points.
 
-        Only the saturating elements' entries change from one Newton step to the next; the
-        linear ones' (air, aluminium, copper: half the elements) are kept from the first call.
+        Only the saturating elements' matrices change from one Newton step to the next; the
+        linear ones' (air, aluminium, copper: half the elements) are kept from the first call,
+        and the saturating ones are assembled on a basis restricted to them.
         """
         if self._tangent_parts is None:
             saturating = np.sort(np.concatenate(
                 [cells for material, cells in self.materials if not material.is_linear]))
-            kept = self.formulation.element_matrices(self.quadrature, nu)
-            self._tangent_parts = (saturating, self.quadrature.restricted(saturating),
-                                   kept.reshape(self.tags.size, -1))
-        saturating, quadrature, kept = self._tangent_parts
+            kept = self.element_matrices(self.formulation.stiffness, self.basis, nu=nu)
+            self._tangent_parts = (saturating, self.basis.with_elements(saturating), kept)
+        saturating, basis, kept = self._tangent_parts
+        local = DiscreteField(np.asarray(a)[saturating], a.grad[:, saturating])
         entries = kept.copy()
-        entries[saturating] = self.formulation.element_matrices(
-            quadrature, nu[saturating], dnu[saturating], grad_a[:, saturating]
-        ).reshape(saturating.size, -1)
-        return entries.ravel()
+        entries[:, :, saturating] = self.element_matrices(
+            self.formulation.tangent, basis, nu=nu[saturating], dnu=dnu[saturating], a=local)
+        return entries
 
     def field(self, a, current, iterations=0, residuals=()):
         """FieldSolution of the potential ``a`` (Wb/m) at ``current`` (A)."""
-        bx, by = self.formulation.flux_density(self.quadrature, a)
-        return FieldSolution(float(current), a, a[self._vertex_dofs], bx, by,
+        bx, by = self.formulation.flux_density(self.basis.interpolate(a), self.points)
+        return FieldSolution(float(current), a, a[:self.basis.mesh.nvertices], bx, by,
                              self.measure, self.tags, iterations, tuple(residuals), self.regions)
 
     def solve_linear(self, current):

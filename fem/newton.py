@@ -5,16 +5,17 @@ The solution minimises the magnetic energy functional
 which is convex when every B-H curve rises. Its gradient is the residual
 R(A) v = int nu grad A . grad v - J v, and its Hessian the tangent
 K_t(A) u v = int nu grad u . grad v + 2 dnu/d(B^2) (B . curl u)(B . curl v), both assembled at
-the quadrature points (a P0 reluctivity would smear the saturated corners). Each step solves
-K_t dA = -R with the kept pattern and ordering (fem.system) and is damped by a backtracking
+the quadrature points (a P0 reluctivity would smear the saturated corners) as the scikit-fem
+forms of fem.forms with nu and d nu / d(B^2) as fields. Each step solves K_t dA = -R with the
+kept pattern and ordering (fem.system) and is damped by a backtracking
 (Armijo) line search on Pi, so Newton converges from A = 0 even when the first, unsaturated
 step overshoots into deep saturation. Near the solution the full step is taken and the residual
 falls quadratically.
 
 A sweep solves many nearby problems: the same current at the next eccentricity, on the same
 pattern and ordering. Its tangents differ little, so :class:`TangentFactors` keeps the last
-factorisation per current and solves each later step by conjugate gradients preconditioned with
-it: a few pairs of triangular solves instead of a factorisation, which is 70 % of a Newton step.
+factorisation per current and solves each later step by conjugate gradients
+(``scipy.sparse.linalg.cg``) preconditioned with it (a ``LinearOperator``): a few pairs of triangular solves instead of a factorisation, which is 70 % of a Newton step.
 The step is solved to the forcing tolerance min(0.01, relative residual), which keeps Newton's
 convergence quadratic (an inexact Newton method, docs/theory.md §9.2).
 """
@@ -23,8 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fem.linear_solver import preconditioned_cg
-from fem.materials import energy_density, reluctivity
+from scipy.sparse.linalg import LinearOperator, cg
+
+from fem.materials import energy_density
 
 FORCING_MAX = 1e-2  # largest relative tolerance of an inexact (CG) Newton step
 
@@ -115,9 +117,16 @@ class TangentFactors:
         system and the current), or exactly with a fresh one, which is then kept."""
         kept = self._solves.get(key)
         if kept is not None and self.max_cg > 0:
-            x, iterations = preconditioned_cg(tangent, rhs, kept, rtol, self.max_cg)
-            self.cg_iterations += iterations
-            if x is not None:
+            iterations = [0]
+
+            def count(_):
+                iterations[0] += 1
+
+            x, info = cg(tangent, rhs, rtol=rtol, atol=0.0, maxiter=self.max_cg,
+                         M=LinearOperator(tangent.shape, matvec=kept, dtype=float),
+                         callback=count)
+            self.cg_iterations += iterations[0]
+            if info == 0:
                 return x
         self._solves[key] = solve = factory(tangent, ordered)
         self.factorisations += 1
@@ -129,20 +138,21 @@ class TangentFactors:
 
 
 class _State:
-    """Potential on the unknowns with its field quantities at the quadrature points."""
+    """Potential on the unknowns with its field (a DiscreteField) at the quadrature points."""
 
     def __init__(self, problem, x, load):
         self.x = x
         self.a = problem.system.expand(x)
-        self.grad_a = problem.formulation.gradient(problem.quadrature, self.a)
-        self.b2 = problem.formulation.b_squared(self.grad_a)
+        self.field = problem.basis.interpolate(self.a)
+        self.b2 = problem.formulation.b_squared(self.field, problem.points)
         w = energy_density(problem.materials, self.b2)
-        self.energy = float(np.sum(w * problem.measure) - load @ x)
+        self.energy = float(problem.formulation.energy.assemble(problem.basis, energy=w)
+                            - load @ x)
 
 
 def _residual(problem, state, load):
-    nu, dnu = reluctivity(problem.materials, state.b2)
-    internal = problem.formulation.internal(problem.quadrature, nu, state.grad_a)
+    nu, dnu = problem.reluctivity(state.b2)
+    internal = problem.formulation.internal.assemble(problem.basis, nu=nu, a=state.field)
     return problem.system.restrict(internal) - load, nu, dnu
 
 
@@ -206,7 +216,7 @@ def solve_nonlinear(problem, current, start=None, settings=None, tangents=None):
             return problem.field(state.a, current, len(history) - 1, history)
         if len(history) > settings.max_iterations:
             break
-        tangent = system.matrix(problem.tangent_entries(nu, dnu, state.grad_a))
+        tangent = system.matrix(problem.tangent_matrices(nu, dnu, state.field))
         if tangents is None:
             step = problem.solver(tangent, system.ordered)(-residual)
         else:

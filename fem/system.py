@@ -1,16 +1,22 @@
-"""The interior system of A_z = 0 on the far boundary, with its pattern and ordering kept.
+"""The interior system of A = 0 on the Dirichlet dofs, with its summation pattern kept.
 
-Every eccentric mesh of one section has the same topology (geometry.mesher), and every Newton
-step the same matrix structure, so the row and column of every element-matrix entry in the
-condensed system, in nested-dissection order (fem.ordering), are computed once and reused. Each
-matrix is then summed by scipy's compiled COO -> CSC conversion: for one fresh solve this is
-cheaper than any pattern search done up front (benchmarks/peers_ngsolve.py), and every matrix
-is summed the same way, so a field does not depend on how many matrices came before it.
+scikit-fem's ``BilinearForm.elemental`` gives the element matrices as COO data; every eccentric
+mesh of one section has the same topology (geometry.mesher) and every Newton step the same
+matrix structure, so the row and column of each entry in the condensed system (in the
+fill-reducing order of fem.ordering) are computed once here, and each matrix is the same COO
+data re-summed by scipy's compiled COO -> CSC conversion.
+
+This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
+value is 0), in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
+matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s
+(benchmarks/peers_ngsolve.py), which is a third of the assembly. tests/test_fem_assembly.py
+checks the matrix against scikit-fem's ``assemble`` + ``condense``.
 """
 
 import numpy as np
 from scipy.sparse import csc_matrix
 
+from fem.mesh import FAR
 from fem.ordering import nested_dissection
 
 
@@ -19,36 +25,48 @@ class InteriorSystem:
 
     Parameters
     ----------
-    quadrature : fem.formulation.Quadrature
-        Element dofs of one mesh of the topology.
-    boundary : ndarray of int
-        Dofs on the far boundary (A = 0).
-    doflocs : ndarray, shape (2, n_dofs)
-        Dof locations, m (for the nested-dissection ordering on the grid lattice).
+    basis : skfem.CellBasis
+        The P2 basis of one mesh of the topology.
+    dirichlet : ndarray of int
+        Dofs where A = 0 (the far boundary, and the axis of an axisymmetric model).
+
+    Attributes
+    ----------
+    dofs : skfem.Dofs
+        The dof numbering, lent to the bases of later meshes of the topology.
+    triangles : ndarray of int, shape (3, n_elements)
+        The topology (scikit-fem's sorted mesh.t).
+    dirichlet : ndarray of int
+    far : ndarray of int
+        Facets of the far boundary (fem.mesh.FAR), lent to the meshes of the topology.
+    unknowns : ndarray of int
+        Dof of each unknown of the system, in the system's order.
+    ordered : bool
+        True when the unknowns are in nested-dissection order (SuperLU then keeps it).
     """
 
-    def __init__(self, quadrature, boundary, doflocs):
-        self.n_dofs = quadrature.n_dofs
-        self.element_dofs = quadrature.element_dofs.copy()
-        free = np.ones(self.n_dofs, dtype=bool)
-        free[boundary] = False
-        interior = np.flatnonzero(free)
-        perm = nested_dissection(doflocs, interior)
+    def __init__(self, basis, dirichlet):
+        self.n_dofs = basis.N
+        self.dofs = basis.dofs
+        self.triangles = basis.mesh.t.copy()
+        self.dirichlet = np.unique(dirichlet)
+        self.far = basis.mesh.boundaries[FAR]
+        interior = basis.complement_dofs(self.dirichlet)
+        perm = nested_dissection(basis.doflocs, interior)
         self.ordered = perm is not None
-        self.unknowns = interior[perm] if self.ordered else interior  # dof of each unknown
+        self.unknowns = interior[perm] if self.ordered else interior
         n = self.unknowns.size
-        # the boundary dofs all become one extra unknown n, dropped from the summed matrix:
-        # cheaper than masking out every entry that touches the boundary
+        # the Dirichlet dofs all become one extra unknown n, dropped from the summed matrix:
+        # cheaper than masking out every entry that touches them
         local = np.full(self.n_dofs, n, dtype=np.int32)
         local[self.unknowns] = np.arange(n, dtype=np.int32)
-        dofs = local[self.element_dofs.T]  # (element, i): unknown of each local dof
+        dofs = local[basis.element_dofs]  # (i, element): unknown of each local dof
         # the element matrices are symmetric: only their 21 entries i <= j are summed, into
         # the lower triangle (row >= col), diagonal halved, and the matrix is L + L^T
-        k = dofs.shape[1]
-        i, j = np.triu_indices(k)
-        self._entries = i * k + j  # position in the (i, j) entries of an element
-        self._weights = np.where(i == j, 0.5, 1.0)  # halving is exact in binary
-        a, b = dofs[:, i], dofs[:, j]
+        i, j = np.triu_indices(dofs.shape[0])
+        self._pairs = (i, j)
+        self._weights = np.where(i == j, 0.5, 1.0)[:, None]  # halving is exact in binary
+        a, b = dofs[i], dofs[j]
         self._rows, self._cols = np.maximum(a, b).ravel(), np.minimum(a, b).ravel()
 
     @property
@@ -56,17 +74,20 @@ class InteriorSystem:
         """Number of unknowns (interior dofs)."""
         return self.unknowns.size
 
-    def fits(self, quadrature):
-        """True when ``quadrature`` has this topology (the same dofs in every element)."""
-        return (quadrature.n_dofs == self.n_dofs
-                and np.array_equal(quadrature.element_dofs, self.element_dofs))
+    def fits(self, triangles):
+        """True when ``triangles`` (a scikit-fem mesh.t) is this topology."""
+        return np.array_equal(triangles, self.triangles)
 
-    def matrix(self, data):
-        """Interior matrix (CSC, fill-reducing order) from the element entries ``data``."""
+    def matrix(self, elemental):
+        """Interior matrix (CSC, the system's order) of element matrices.
+
+        Parameters
+        ----------
+        elemental : ndarray, shape (n_local, n_local, n_elements)
+            Entry [j, i, e] is row i, column j of element e (skfem ``COOData.data`` reshaped).
+        """
         n = self.size
-        k = self._weights.size
-        values = (data.reshape(self._rows.size // k, -1)[:, self._entries]
-                  * self._weights).ravel()
+        values = (elemental[self._pairs[1], self._pairs[0]] * self._weights).ravel()
         lower = csc_matrix((values, (self._rows, self._cols)), shape=(n + 1, n + 1))
         lower.sum_duplicates()  # canonical: each column's rows sorted, so row n comes last
         ends = lower.indptr[1:n + 1]
@@ -81,7 +102,7 @@ class InteriorSystem:
         return vector[self.unknowns]
 
     def expand(self, x):
-        """Full dof vector with x on the unknowns and 0 on the boundary (A_z = 0)."""
+        """Full dof vector with x on the unknowns and 0 on the Dirichlet dofs."""
         full = np.zeros(self.n_dofs)
         full[self.unknowns] = x
         return full

@@ -5,14 +5,12 @@ import dataclasses
 import meshio
 import numpy as np
 import pytest
-from scipy.sparse import coo_matrix
 from skfem import BilinearForm, LinearForm, condense
 from skfem.helpers import dot, grad
 
 from fem import MagnetostaticProblem, Materials, Planar, current_density, solve_section
 from fem.export import write_field_vtu
 from fem.linear_solver import default_spsolve, factorized_solve
-from fem.formulation import Quadrature
 from fem.magnetostatic import p2_basis
 from fem.materials import material_groups, region_materials, reluctivity
 from fem.ordering import nested_dissection
@@ -20,12 +18,6 @@ from geometry import MeshSpacing, Rect, mesh_rectangles, mesh_section, section_e
 from geometry import regions as R
 
 EXTREME = 2.25e-3  # the (0.25-4.75) mm position
-
-
-def full_matrix(q, entries):
-    """The global matrix of element entries ordered as Quadrature.entry_indices."""
-    rows, cols = q.entry_indices()
-    return coo_matrix((entries, (rows, cols)), shape=(q.n_dofs, q.n_dofs)).tocsr()
 
 
 def film_induction(section, spacing=None, current=1.0, materials=Materials()):
@@ -133,17 +125,21 @@ def manufactured_source(v, w):
     return 2 * np.pi ** 2 * np.sin(np.pi * x) * np.sin(np.pi * y) * v
 
 
+@BilinearForm
+def laplacian(u, v, w):
+    return w["nu"] * dot(grad(u), grad(v))
+
+
 def induction_error(size):
     """L2 error of B = curl A on a graded tensor grid of the unit square."""
     rects = [Rect(R.INNER_RING, 0.3, 0.55, 0.2, 0.7)]  # extra grid lines: non-uniform cells
     mesh = mesh_rectangles(rects, rects, (0, 1, 0, 1), MeshSpacing(size=size), ((0, 1), (0, 1)))
     basis = p2_basis(mesh)
-    planar, q = Planar(), Quadrature.of(basis)
-    K = full_matrix(q, planar.element_matrices(q, np.ones(q.dx.shape)))
+    K = laplacian.assemble(basis, nu=1.0)
     K_ii, f_i, a, interior = condense(K, manufactured_source.assemble(basis), D=basis.get_dofs())
     a = a.copy()
     a[interior] = factorized_solve(K_ii)(f_i)
-    bx, by = planar.flux_density(q, a)
+    bx, by = Planar().flux_density(basis.interpolate(a))
     x, y = basis.mapping.F(basis.X)  # quadrature points, shape (2, n_elements, n_points)
     ex = bx - np.pi * np.sin(np.pi * x) * np.cos(np.pi * y)
     ey = by + np.pi * np.cos(np.pi * x) * np.sin(np.pi * y)
@@ -152,7 +148,7 @@ def induction_error(size):
 
 @BilinearForm
 def skfem_tangent(u, v, w):
-    """The Newton tangent written as a scikit-fem form (the reference for Planar's einsum)."""
+    """The Newton tangent written in the test (the reference for the solver's fem.forms)."""
     return (w["nu"] * dot(grad(u), grad(v))
             + 2 * w["dnu"] * dot(w["ga"], grad(u)) * dot(w["ga"], grad(v)))
 
@@ -162,27 +158,27 @@ def skfem_load(v, w):
     return w["J"] * v
 
 
-def test_planar_forms_equal_scikit_fem_assembly():
-    # the batched element matrices, the internal vector and the load of fem.formulation.Planar
-    # against scikit-fem's own assembly of the same forms, with random nu, dnu, grad A and J at
-    # the quadrature points (relative 1e-12: summation order only)
+def test_the_solver_forms_equal_forms_written_here():
+    # the tangent, the internal vector and the load the solver assembles (fem.forms through the
+    # problem) against the same forms written here, with random nu, dnu, A and J at the
+    # quadrature points (relative 1e-12: summation order only)
     mesh = mesh_section(section_example(EXTREME), MeshSpacing(resolution=0.4))
-    basis = p2_basis(mesh)
-    q, planar = Quadrature.of(basis), Planar()
+    problem = MagnetostaticProblem(mesh, Materials(), 1.0)
+    basis, forms = problem.basis, problem.formulation
     rng = np.random.default_rng(1)
-    nu, dnu = rng.random(q.dx.shape), rng.random(q.dx.shape)
-    a = rng.standard_normal(q.n_dofs)
-    grad_a = planar.gradient(q, a)
-    assert np.allclose(grad_a, basis.interpolate(a).grad, rtol=0, atol=1e-12 * abs(grad_a).max())
-    ours = full_matrix(q, planar.element_matrices(q, nu, dnu, grad_a))
-    ref = skfem_tangent.assemble(basis, nu=nu, dnu=dnu, ga=grad_a)
+    nu, dnu = rng.random(basis.dx.shape), rng.random(basis.dx.shape)
+    a = rng.standard_normal(basis.N)
+    field = basis.interpolate(a)
+    ref = skfem_tangent.assemble(basis, nu=nu, dnu=dnu, ga=field.grad)
+    ours = forms.tangent.assemble(basis, nu=nu, dnu=dnu, a=field)
     assert abs(ours - ref).max() < 1e-12 * abs(ref).max()
-    assert np.allclose(planar.internal(q, nu, grad_a),
-                       skfem_tangent.assemble(basis, nu=nu, dnu=0 * dnu, ga=grad_a) @ a,
+    internal = forms.internal.assemble(basis, nu=nu, a=field)
+    assert np.allclose(internal, skfem_tangent.assemble(basis, nu=nu, dnu=0 * dnu,
+                                                        ga=field.grad) @ a,
                        rtol=0, atol=1e-12 * abs(ref @ a).max())
-    j = rng.standard_normal(mesh.n_elements)
-    f = skfem_load.assemble(basis, J=np.repeat(j[:, None], q.dx.shape[1], axis=1))
-    assert np.allclose(planar.load(q, j), f, rtol=0, atol=1e-12 * abs(f).max())
+    j = current_density(mesh.tags, 1.0)
+    f = skfem_load.assemble(basis, J=np.repeat(j[:, None], basis.dx.shape[1], axis=1))
+    assert np.allclose(problem.load(1.0), f, rtol=0, atol=1e-12 * abs(f).max())
 
 
 def test_induction_error_falls_at_the_p2_rate():
@@ -195,11 +191,11 @@ def test_induction_error_falls_at_the_p2_rate():
 def test_nested_dissection_is_a_permutation_and_solves_like_minimum_degree():
     mesh = mesh_section(section_example(EXTREME), MeshSpacing(resolution=0.5))
     basis = p2_basis(mesh)
-    planar, q = Planar(), Quadrature.of(basis)
     groups = material_groups(mesh.tags, region_materials(Materials()))
-    nu, _ = reluctivity(groups, np.zeros(q.dx.shape))
-    K = full_matrix(q, planar.element_matrices(q, nu))
-    f = planar.load(q, current_density(mesh.tags, 1.76e6))
+    nu, _ = reluctivity(groups, np.zeros(basis.dx.shape))
+    K = laplacian.assemble(basis, nu=nu)
+    j = current_density(mesh.tags, 1.76e6)
+    f = skfem_load.assemble(basis, J=np.repeat(j[:, None], basis.dx.shape[1], axis=1))
     K_ii, f_i, _, interior = condense(K, f, D=basis.get_dofs())
     perm = nested_dissection(basis.doflocs, interior)
     assert np.array_equal(np.sort(perm), np.arange(len(interior)))

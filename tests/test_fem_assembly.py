@@ -1,32 +1,127 @@
-"""The vectorised P2 assembly against scikit-fem's own: numbering, shape functions, matrices.
+"""The scikit-fem discretisation of the solver against scikit-fem used plainly in the test.
 
-fem.p2_space and fem.formulation build the P2 space without a scikit-fem basis, and
-fem.system sums the interior matrix with scipy; each piece is checked here against the
-scikit-fem objects it replaces (an independent implementation of the same space and forms).
-Tolerances: 1e-12 relative, i.e. summation-order round-off only.
+The solver builds its MeshTri, basis and forms through fem.mesh and fem.forms, and sums the
+interior system with its kept pattern (fem.system); each piece is checked here against a plain
+``BilinearForm`` / ``assemble`` / ``condense`` written in the test, with the reluctivity of
+each region taken from the paper's mu_r here, not from fem.materials. Tolerances: 1e-12
+relative, i.e. summation-order round-off only.
 """
+
+import dataclasses
 
 import numpy as np
 import pytest
-from scipy.sparse import coo_matrix
-from skfem import Basis, BilinearForm, ElementTriP2, MeshTri, condense
+from skfem import Basis, BilinearForm, ElementTriP2, LinearForm, MeshTri, condense
 from skfem.helpers import dot, grad
 
-from fem import Materials, Planar, current_density
-from fem.formulation import Quadrature
-from fem.magnetostatic import MagnetostaticProblem, p2_basis, p2_space
-from fem.materials import material_groups, region_materials, reluctivity
+from fem import MU0, MagnetostaticProblem, Materials
+from fem.mesh import FAR, p2_dof_count, skfem_mesh
 from fem.ordering import lattice_indices, nested_dissection
-from fem.p2_space import P2Space
 from fem.system import InteriorSystem
 from geometry import MeshSpacing, mesh_section, section_example
+from geometry import regions as R
+from geometry.errors import GeometryError
+from geometry.mesher import TaggedMesh
 
 EXTREME = 2.25e-3
+MU_R = {"air": 1.0, "steel": 2000.0, "mr_fluid": 5.0, "aluminium": 1.0, "copper": 1.0}
+DENSITY = 1.76e6  # A/m^2 at 1 A
 
 
 @pytest.fixture(scope="module")
 def section_mesh():
     return mesh_section(section_example(EXTREME), MeshSpacing(resolution=0.4))
+
+
+@BilinearForm
+def weighted_laplacian(u, v, w):
+    return w["nu"] * dot(grad(u), grad(v))
+
+
+@LinearForm
+def coil_load(v, w):
+    return w["J"] * v
+
+
+def plain_reference(tagged_mesh):
+    """scikit-fem used plainly: basis, stiffness and load at 1 A with the regions' nu and J."""
+    basis = Basis(MeshTri(tagged_mesh.points, tagged_mesh.triangles), ElementTriP2(),
+                  intorder=2)
+    nu = np.array([1.0 / (MU0 * MU_R[R.MATERIAL[t]]) for t in tagged_mesh.tags])
+    j = np.array([DENSITY * R.COIL_CURRENT_SIGN.get(t, 0) for t in tagged_mesh.tags])
+    points = basis.dx.shape[1]
+    K = weighted_laplacian.assemble(basis, nu=np.repeat(nu[:, None], points, axis=1))
+    f = coil_load.assemble(basis, J=np.repeat(j[:, None], points, axis=1))
+    return basis, K, f
+
+
+def test_the_solver_stiffness_equals_a_plain_scikit_fem_bilinear_form(section_mesh):
+    # the interior matrix and load the solver factorises, against BilinearForm.assemble +
+    # condense written here, in the solver's (nested-dissection) order of the unknowns
+    problem = MagnetostaticProblem(section_mesh, Materials(), DENSITY)
+    matrix = problem.system.matrix(problem._linear_stiffness)
+    basis, K, f = plain_reference(section_mesh)
+    K_ii, f_i, _, interior = condense(K, f, D=basis.get_dofs())
+    perm = nested_dissection(basis.doflocs, interior)
+    ref = K_ii[perm][:, perm].tocsc()
+    assert matrix.has_canonical_format and matrix.shape == ref.shape
+    assert np.array_equal(problem.system.unknowns, interior[perm])
+    assert abs(matrix - ref).max() < 1e-12 * abs(ref).max()
+    load = problem.system.restrict(problem.load(1.0))
+    assert np.allclose(load, f_i[perm], rtol=0, atol=1e-12 * abs(f_i).max())
+    # every entry of scikit-fem's matrix is stored in ours (ours keeps the element pattern,
+    # also where contributions cancel; scikit-fem drops exact zeros)
+    assert (ref.astype(bool) > matrix.astype(bool)).nnz == 0
+
+
+def test_the_mesh_names_every_region_and_the_far_boundary(section_mesh):
+    mesh = MagnetostaticProblem(section_mesh, Materials(), DENSITY).basis.mesh
+    for tag, region in R.BUILT_IN.regions.items():
+        assert np.array_equal(mesh.subdomains[region.name],
+                              np.flatnonzero(section_mesh.tags == tag))
+    assert np.array_equal(mesh.boundaries[FAR], mesh.boundary_facets())
+    assert p2_dof_count(section_mesh) == mesh.nvertices + mesh.facets.shape[1]
+
+
+def unit_square(n=6):
+    """A structured unit square of one region (air), as a TaggedMesh."""
+    mesh = MeshTri.init_tensor(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    return TaggedMesh(mesh.p, mesh.t, np.zeros(mesh.nelements, dtype=int))
+
+
+def test_a_far_boundary_of_some_edges_leaves_the_other_edges_free():
+    # A = 0 on the left side only: the other boundary dofs are unknowns (natural condition
+    # dA/dn = 0 there), and a far boundary of every boundary edge equals the default
+    square = unit_square()
+    mesh = skfem_mesh(square)
+    left = mesh.facets[:, np.flatnonzero(np.all(mesh.p[0, mesh.facets] == 0.0, axis=0))]
+    problem = MagnetostaticProblem(dataclasses.replace(square, far_boundary=left[::-1]),
+                                   Materials(), 1.0)
+    on_left = problem.basis.doflocs[0, problem.system.dirichlet] == 0.0
+    assert on_left.all() and problem.system.dirichlet.size == 2 * left.shape[1] + 1
+    every = mesh.facets[:, mesh.boundary_facets()]
+    whole = MagnetostaticProblem(dataclasses.replace(square, far_boundary=every), Materials(),
+                                 1.0)
+    default = MagnetostaticProblem(square, Materials(), 1.0)
+    assert np.array_equal(whole.system.dirichlet, default.system.dirichlet)
+
+
+def test_a_far_boundary_pair_that_is_no_edge_is_refused():
+    square = unit_square()  # vertices 0 and 48 are opposite corners
+    with pytest.raises(GeometryError, match="far_boundary"):
+        MagnetostaticProblem(dataclasses.replace(square, far_boundary=np.array([[0], [48]])),
+                             Materials(), 1.0)
+
+
+def test_a_kept_system_serves_a_moved_mesh_and_declines_another_topology(section_mesh):
+    first = MagnetostaticProblem(section_mesh, Materials(), DENSITY)
+    moved = mesh_section(section_example(EXTREME - 0.5e-3), MeshSpacing(resolution=0.4))
+    reused = MagnetostaticProblem(moved, Materials(), DENSITY, system=first.system)
+    assert reused.system is first.system and reused.basis.dofs is first.basis.dofs
+    assert np.allclose(reused.basis.doflocs[:, :moved.n_nodes], moved.points)
+    other = mesh_section(section_example(EXTREME), MeshSpacing(resolution=0.3))
+    assert MagnetostaticProblem(other, Materials(), DENSITY,
+                                system=first.system).system is not first.system
 
 
 def unstructured_mesh():
@@ -39,80 +134,19 @@ def unstructured_mesh():
     return p, t
 
 
-def meshes(section_mesh):
-    return [(section_mesh.points, section_mesh.triangles), unstructured_mesh()]
-
-
-def test_p2_numbering_is_scikit_fems(section_mesh):
-    for points, triangles in meshes(section_mesh):
-        basis = Basis(MeshTri(points, triangles), ElementTriP2(), intorder=2)
-        space = P2Space.of(points, triangles)
-        assert space.n_dofs == basis.N
-        assert np.array_equal(space.element_dofs, basis.element_dofs)
-        assert np.allclose(space.doflocs, basis.doflocs, rtol=0,
-                           atol=1e-15 * abs(basis.doflocs).max())  # midpoints: round-off
-        assert np.array_equal(space.boundary_dofs, np.sort(basis.get_dofs().flatten()))
-
-
-def test_shape_functions_at_the_quadrature_points_are_scikit_fems(section_mesh):
-    for points, triangles in meshes(section_mesh):
-        basis = Basis(MeshTri(points, triangles), ElementTriP2(), intorder=2)
-        q = Quadrature.of_space(points, P2Space.of(points, triangles))
-        phi = np.array([np.asarray(b[0]) for b in basis.basis])
-        dphi = np.array([b[0].grad for b in basis.basis])
-        assert np.allclose(q.phi, phi, rtol=0, atol=1e-12)
-        assert np.allclose(q.dphi, dphi, rtol=0, atol=1e-12 * abs(dphi).max())
-        assert np.allclose(q.dx, basis.dx, rtol=1e-12, atol=0)
-
-
-@BilinearForm
-def weighted_laplacian(u, v, w):
-    return w["nu"] * dot(grad(u), grad(v))
-
-
-def test_closed_form_p0_stiffness_equals_scikit_fem_assembly(section_mesh):
-    # a reluctivity constant per element takes the closed form (fem.formulation.STIFFNESS_KL);
-    # scikit-fem integrates the same form with its quadrature
-    for points, triangles in meshes(section_mesh):
-        basis = Basis(MeshTri(points, triangles), ElementTriP2(), intorder=2)
-        q = Quadrature.of_space(points, P2Space.of(points, triangles))
-        nu = np.repeat(np.random.default_rng(2).random(q.dx.shape[0])[:, None], 3, axis=1)
-        rows, cols = q.entry_indices()
-        ours = coo_matrix((Planar().element_matrices(q, nu), (rows, cols)),
-                          shape=(q.n_dofs, q.n_dofs)).tocsr()
-        ref = weighted_laplacian.assemble(basis, nu=nu)
-        assert abs(ours - ref).max() < 1e-12 * abs(ref).max()
-
-
-def test_interior_matrix_equals_scikit_fem_condensed_and_permuted(section_mesh):
-    # the former path: scikit-fem assemble + condense, then the nested-dissection permutation
-    problem = MagnetostaticProblem(section_mesh, Materials(), 1.76e6)
-    matrix = problem.system.matrix(problem._linear_stiffness)
-    basis = p2_basis(section_mesh)
-    groups = material_groups(section_mesh.tags, region_materials(Materials()))
-    nu, _ = reluctivity(groups, np.zeros(basis.dx.shape))
-    K_ii, _, _, interior = condense(weighted_laplacian.assemble(basis, nu=nu),
-                                    np.zeros(basis.N), D=basis.get_dofs())
-    perm = nested_dissection(basis.doflocs, interior)
-    ref = K_ii[perm][:, perm].tocsc()
-    assert matrix.has_canonical_format and matrix.shape == ref.shape
-    assert np.array_equal(problem.system.unknowns, interior[perm])
-    assert abs(matrix - ref).max() < 1e-12 * abs(ref).max()
-    # every entry of scikit-fem's matrix is stored in ours (ours keeps the element pattern,
-    # also where contributions cancel; scikit-fem drops exact zeros)
-    ours_pattern, ref_pattern = matrix.astype(bool), ref.astype(bool)
-    assert (ref_pattern > ours_pattern).nnz == 0
-
-
 def test_interior_system_off_a_lattice_keeps_the_natural_order():
     points, triangles = unstructured_mesh()
-    space = P2Space.of(points, triangles)
-    q = Quadrature.of_space(points, space)
-    system = InteriorSystem(q, space.boundary_dofs, space.doflocs)
+    mesh = MeshTri(points, triangles)
+    basis = Basis(mesh.with_boundaries({FAR: mesh.boundary_facets()}), ElementTriP2(),
+                  intorder=2)
+    boundary = basis.get_dofs().flatten()
+    system = InteriorSystem(basis, boundary)
     assert not system.ordered
-    assert np.array_equal(system.unknowns, np.setdiff1d(np.arange(q.n_dofs), space.boundary_dofs))
-    matrix = system.matrix(Planar().element_matrices(q, np.ones(q.dx.shape)))
-    assert abs(matrix - matrix.T).max() < 1e-12 * abs(matrix).max()
+    assert np.array_equal(system.unknowns, np.setdiff1d(np.arange(basis.N), boundary))
+    elemental = weighted_laplacian.elemental(basis, nu=1.0).data.reshape(6, 6, -1)
+    matrix = system.matrix(elemental)
+    K_ii, *_ = condense(weighted_laplacian.assemble(basis, nu=1.0), D=boundary)
+    assert abs(matrix - K_ii).max() < 1e-12 * abs(K_ii).max()
 
 
 def test_lattice_check_declines_a_repeated_point():
@@ -120,12 +154,3 @@ def test_lattice_check_declines_a_repeated_point():
     points = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
     assert lattice_indices(points) is None
     assert lattice_indices(np.array([[0.0, 1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0]])) is not None
-
-
-def test_p2_space_of_a_tagged_mesh_matches_the_load_of_scikit_fem(section_mesh):
-    # the load with the broadcast shape-function values, against scikit-fem's basis arrays
-    q_ours = Quadrature.of_space(section_mesh.points, p2_space(section_mesh))
-    q_skfem = Quadrature.of(p2_basis(section_mesh))
-    j = current_density(section_mesh.tags, 1.76e6)
-    ours, ref = Planar().load(q_ours, j), Planar().load(q_skfem, j)
-    assert np.allclose(ours, ref, rtol=0, atol=1e-12 * abs(ref).max())

@@ -6,7 +6,6 @@ from scipy.optimize import brentq
 
 from fem import MU0, LinearMaterial, MagnetostaticProblem, Materials
 from fem.bh_curves import BH_CURVES, BHCurve
-from fem.materials import reluctivity
 from fem.newton import NewtonConvergenceError, NewtonSettings, TangentFactors
 from geometry import MeshSpacing, Rect, mesh_rectangles, mesh_section, section_example
 from geometry import regions as R
@@ -126,16 +125,16 @@ def test_kept_factorisations_give_the_exact_newton_field_with_fewer_factorisatio
 
 
 def test_the_kept_linear_entries_give_the_whole_tangent():
-    # the tangent with the linear elements' entries kept from the first call equals the one
-    # assembled on every element, at two different fields (the second call reuses them)
+    # the tangent with the linear elements' matrices kept from the first call and the
+    # saturating ones assembled on a basis restricted to them equals the tangent form assembled
+    # on every element, at two different fields (the second call reuses the kept part)
     problem = damper(spacing=MeshSpacing(resolution=0.3))
-    q = problem.quadrature
     for current in (0.5, 2.0):
-        a = problem.solve(current).a
-        grad_a = problem.formulation.gradient(q, a)
-        nu, dnu = reluctivity(problem.materials, problem.formulation.b_squared(grad_a))
-        whole = problem.formulation.element_matrices(q, nu, dnu, grad_a)
-        np.testing.assert_allclose(problem.tangent_entries(nu, dnu, grad_a), whole,
+        a = problem.basis.interpolate(problem.solve(current).a)
+        nu, dnu = problem.reluctivity(problem.formulation.b_squared(a))
+        whole = problem.element_matrices(problem.formulation.tangent, problem.basis, nu=nu,
+                                         dnu=dnu, a=a)
+        np.testing.assert_allclose(problem.tangent_matrices(nu, dnu, a), whole,
                                    rtol=1e-12, atol=1e-12 * np.abs(whole).max())
 
 

@@ -1,0 +1,103 @@
+"""The scikit-fem mesh and P2 basis of a geometry.TaggedMesh.
+
+The mesh is a ``skfem.MeshTri`` (each triangle's vertices sorted, scikit-fem's convention) with
+every region of the mesh's region table as a named subdomain (its name) and the far boundary as
+the named boundary ``FAR``: the edges of ``TaggedMesh.far_boundary``, or every boundary edge.
+The space is ``Basis(mesh, ElementTriP2(), intorder=2)``: the 3-point rule integrates the P2
+stiffness with a reluctivity constant per element exactly, and saturating reluctivities are
+sampled at the same points (docs/theory.md §1.5).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from skfem import Basis, ElementTriP2, MeshTri
+
+from geometry.errors import GeometryError
+
+FAR = "far"
+"""Name of the far boundary (A = 0) on the scikit-fem mesh."""
+
+QUADRATURE_ORDER = 2
+
+
+def region_subdomains(tagged_mesh):
+    """Region name -> element indices of the regions of the mesh's table present on it.
+
+    Two tags of one name (allowed in a table) form one subdomain.
+    """
+    names = tagged_mesh.regions.names()
+    order = np.argsort(tagged_mesh.tags, kind="stable")  # each region's cells stay sorted
+    tags, starts = np.unique(tagged_mesh.tags[order], return_index=True)
+    subdomains = {}
+    for tag, cells in zip(tags, np.split(order, starts[1:])):
+        name = names.get(int(tag), f"tag {int(tag)}")
+        subdomains[name] = np.union1d(subdomains[name], cells) if name in subdomains else cells
+    return subdomains
+
+
+def far_facets(mesh, far_boundary):
+    """Facet indices of the far boundary: the vertex pairs ``far_boundary`` (2, n_edges), or
+    every boundary facet when None; GeometryError naming ``far_boundary`` if a pair is no edge."""
+    if far_boundary is None:
+        return mesh.boundary_facets()
+    n = mesh.nvertices
+    pairs = np.sort(np.asarray(far_boundary, dtype=np.int64), axis=0)
+    wanted = pairs[0] * n + pairs[1]
+    keys = mesh.facets[0].astype(np.int64) * n + mesh.facets[1]  # facets are sorted pairs
+    found = np.flatnonzero(np.isin(keys, wanted))
+    if found.size != np.unique(wanted).size:
+        raise GeometryError("far_boundary", "lists vertex pairs that are not edges of the mesh")
+    return found
+
+
+def skfem_mesh(tagged_mesh, far=None):
+    """The MeshTri of a tagged mesh with its named subdomains and far boundary.
+
+    ``far`` (facet indices) skips the search of the far boundary (a mesh of a known topology).
+    """
+    mesh = MeshTri(np.ascontiguousarray(tagged_mesh.points, dtype=float),
+                   np.ascontiguousarray(tagged_mesh.triangles), sort_t=True)
+    mesh = mesh.with_subdomains(region_subdomains(tagged_mesh))
+    far = far_facets(mesh, tagged_mesh.far_boundary) if far is None else far
+    return mesh.with_boundaries({FAR: far})
+
+
+def basis_of(mesh, dofs=None):
+    """The P2 basis of a scikit-fem mesh; ``dofs`` (a Dofs of the same topology) is reused."""
+    return Basis(mesh, ElementTriP2(), intorder=QUADRATURE_ORDER, dofs=dofs)
+
+
+def p2_basis(tagged_mesh):
+    """The P2 basis of a geometry.TaggedMesh."""
+    return basis_of(skfem_mesh(tagged_mesh))
+
+
+@dataclass(frozen=True)
+class P2Dofs:
+    """The P2 dof numbering of a mesh as plain arrays (scikit-fem's; fem.export).
+
+    Attributes
+    ----------
+    doflocs : ndarray, shape (2, n_dofs)
+        Dof locations (vertices, then edge midpoints), m.
+    element_dofs : ndarray of int, shape (6, n_elements)
+    n_dofs : int
+    """
+
+    doflocs: np.ndarray
+    element_dofs: np.ndarray
+    n_dofs: int
+
+
+def p2_dofs(tagged_mesh):
+    """The P2 dof numbering of a geometry.TaggedMesh (from its scikit-fem basis)."""
+    basis = p2_basis(tagged_mesh)
+    return P2Dofs(basis.doflocs, basis.element_dofs, basis.N)
+
+
+def p2_dof_count(tagged_mesh):
+    """Number of P2 degrees of freedom of a mesh: vertices plus edges (no basis is built)."""
+    mesh = MeshTri(np.ascontiguousarray(tagged_mesh.points, dtype=float),
+                   np.ascontiguousarray(tagged_mesh.triangles))
+    return mesh.nvertices + mesh.facets.shape[1]
