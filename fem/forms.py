@@ -5,7 +5,8 @@ Each function is what ``skfem.BilinearForm`` / ``LinearForm`` / ``Functional`` w
 to ``assemble`` as arrays of shape (n_elements, n_quadrature_points):
 
 * ``w.nu``: the reluctivity nu(|B|^2), m/H, evaluated by the caller from each region's material;
-* ``w.dnu``: its derivative d nu / d(|B|^2), m/(H T^2) (Newton's tangent);
+* ``w.n00``, ``w.n01``, ``w.n11``: the differential reluctivity tensor of Newton's tangent,
+  m/H (``tangent_reluctivity``, from nu and its derivative d nu / d(|B|^2));
 * ``w.a``: the current potential A_z as a field (``basis.interpolate``), Wb/m;
 * ``w.j``: the coil current density J_z, A/m^2;
 * ``w.energy``: the magnetic energy density, J/m^3.
@@ -24,9 +25,19 @@ def stiffness(u, v, w):
 
 
 def tangent(u, v, w):
-    """Newton's tangent int nu grad u . grad v + 2 dnu (grad A . grad u)(grad A . grad v), 1/H."""
-    grad_a = grad(w.a)
-    return w.nu * dot(grad(u), grad(v)) + 2.0 * w.dnu * dot(grad_a, grad(u)) * dot(grad_a, grad(v))
+    """Newton's tangent int grad v . nu_t grad u, 1/H, with the differential reluctivity tensor
+    nu_t = nu I + 2 dnu grad A grad A^T (in the plane B . curl u = grad A . grad u), whose
+    entries ``w.n00``, ``w.n01``, ``w.n11`` (m/H) are computed once per Newton step by
+    ``tangent_reluctivity`` rather than once per pair of shape functions."""
+    gu, gv = grad(u), grad(v)
+    return gv[0] * (w.n00 * gu[0] + w.n01 * gu[1]) + gv[1] * (w.n01 * gu[0] + w.n11 * gu[1])
+
+
+def tangent_reluctivity(nu, dnu, grad_a):
+    """The entries n00, n01, n11 of nu I + 2 dnu grad A grad A^T at the quadrature points."""
+    g0, g1 = grad_a
+    twice = 2.0 * dnu
+    return {"n00": nu + twice * g0 * g0, "n01": twice * g0 * g1, "n11": nu + twice * g1 * g1}
 
 
 def internal(v, w):
@@ -45,11 +56,13 @@ def energy(w):
 
 
 # nthreads: the 36 local-matrix entries of P2 split over two threads (numpy releases the GIL),
-# 0.144 s -> 0.085 s for the stiffness at 200k unknowns (benchmarks/peers_ngsolve.py); the
-# vectors are too cheap to gain from threads.
+# 0.144 s -> 0.085 s for the stiffness at 200k unknowns (benchmarks/peers_ngsolve.py), which a
+# linear sweep assembles in one process. The tangent stays on one thread: a saturating sweep
+# already runs two processes on the two cores (mrcal.calibration.sweep.default_workers), and
+# the vectors are too cheap to gain from threads.
 ASSEMBLY_THREADS = 2
 STIFFNESS = BilinearForm(stiffness, nthreads=ASSEMBLY_THREADS)
-TANGENT = BilinearForm(tangent, nthreads=ASSEMBLY_THREADS)
+TANGENT = BilinearForm(tangent)
 INTERNAL = LinearForm(internal)
 SOURCE = LinearForm(source)
 ENERGY = Functional(energy)

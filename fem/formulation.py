@@ -20,6 +20,7 @@ class Planar:
     """
 
     name = "planar"
+    quadrature_order = 2  # the 3-point rule: exact for the P2 stiffness with P0 nu (§1.5)
     stiffness = forms.STIFFNESS
     tangent = forms.TANGENT
     internal = forms.INTERNAL
@@ -33,6 +34,10 @@ class Planar:
     def flux_density(self, a, x=None):
         """B = curl A_z at the quadrature points: (bx, by), T."""
         return a.grad[1], -a.grad[0]
+
+    def tangent_fields(self, nu, dnu, a, x=None):
+        """The fields of the tangent form (fem.forms.tangent) at nu, dnu and the potential a."""
+        return forms.tangent_reluctivity(nu, dnu, a.grad)
 
     def b_squared(self, a, x=None):
         """|B|^2 = |grad A_z|^2, T^2."""

@@ -20,7 +20,8 @@ from fem.formulation import Planar
 from fem.induction import element_mean_induction, film_means, peak_induction
 from fem.linear_solver import factorized_solve
 from fem.materials import current_density, material_groups, region_materials, reluctivity
-from fem.mesh import FAR, basis_of, p2_basis, p2_dof_count, p2_dofs, skfem_mesh
+from fem.mesh import (FAR, basis_of, interpolate, p2_basis, p2_dof_count, p2_dofs, restricted,
+                      skfem_mesh)
 from fem.newton import NewtonSettings, solve_nonlinear
 from fem.system import InteriorSystem
 from geometry.regions import BUILT_IN, RegionTable
@@ -172,17 +173,20 @@ class MagnetostaticProblem:
 
     def _discretise(self, tagged_mesh, system):
         """The basis of the mesh and its interior system (``system``'s when it fits)."""
+        kind, order = self.formulation.name, self.formulation.quadrature_order
+        if system is not None and system.formulation != kind:
+            system = None  # the axis condition differs
         mesh = skfem_mesh(tagged_mesh, far=system.far if system is not None else None)
         if system is not None and system.fits(mesh.t):
-            return basis_of(mesh, system.dofs), system
+            return basis_of(mesh, system.dofs, order), system
         if system is not None:  # another topology: its far facets do not apply
             mesh = skfem_mesh(tagged_mesh)
-        basis = basis_of(mesh)
+        basis = basis_of(mesh, intorder=order)
         dirichlet = basis.get_dofs(FAR).flatten()
         axis = self.formulation.axis_facets(mesh)
         if axis is not None:
             dirichlet = np.union1d(dirichlet, basis.get_dofs(axis).flatten())
-        return basis, InteriorSystem(basis, dirichlet)
+        return basis, InteriorSystem(basis, dirichlet, kind)
 
     @property
     def n_dofs(self):
@@ -215,8 +219,9 @@ class MagnetostaticProblem:
         return self._unit_load * current
 
     def tangent_matrices(self, nu, dnu, a):
-        """Element matrices of Newton's tangent (fem.forms.tangent) at the reluctivity ``nu``,
-        its derivative ``dnu`` and the potential ``a`` (DiscreteField) at the quadrature points.
+        """Element matrices of Newton's tangent (the formulation's tangent form) at the
+        reluctivity ``nu``, its derivative ``dnu`` and the potential ``a`` (DiscreteField) at
+        the quadrature points.
 
         Only the saturating elements' matrices change from one Newton step to the next; the
         linear ones' (air, aluminium, copper: half the elements) are kept from the first call,
@@ -226,17 +231,19 @@ class MagnetostaticProblem:
             saturating = np.sort(np.concatenate(
                 [cells for material, cells in self.materials if not material.is_linear]))
             kept = self.element_matrices(self.formulation.stiffness, self.basis, nu=nu)
-            self._tangent_parts = (saturating, self.basis.with_elements(saturating), kept)
+            self._tangent_parts = (saturating, restricted(self.basis, saturating), kept)
         saturating, basis, kept = self._tangent_parts
         local = DiscreteField(np.asarray(a)[saturating], a.grad[:, saturating])
+        fields = self.formulation.tangent_fields(nu[saturating], dnu[saturating], local,
+                                                 self.points[:, saturating])
         entries = kept.copy()
-        entries[:, :, saturating] = self.element_matrices(
-            self.formulation.tangent, basis, nu=nu[saturating], dnu=dnu[saturating], a=local)
+        entries[:, :, saturating] = self.element_matrices(self.formulation.tangent, basis,
+                                                          **fields)
         return entries
 
     def field(self, a, current, iterations=0, residuals=()):
         """FieldSolution of the potential ``a`` (Wb/m) at ``current`` (A)."""
-        bx, by = self.formulation.flux_density(self.basis.interpolate(a), self.points)
+        bx, by = self.formulation.flux_density(interpolate(self.basis, a), self.points)
         return FieldSolution(float(current), a, a[:self.basis.mesh.nvertices], bx, by,
                              self.measure, self.tags, iterations, tuple(residuals), self.regions)
 

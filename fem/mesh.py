@@ -11,7 +11,7 @@ sampled at the same points (docs/theory.md §1.5).
 from dataclasses import dataclass
 
 import numpy as np
-from skfem import Basis, ElementTriP2, MeshTri
+from skfem import Basis, CellBasis, DiscreteField, ElementTriP2, MeshTri
 
 from geometry.errors import GeometryError
 
@@ -63,9 +63,34 @@ def skfem_mesh(tagged_mesh, far=None):
     return mesh.with_boundaries({FAR: far})
 
 
-def basis_of(mesh, dofs=None):
+def basis_of(mesh, dofs=None, intorder=QUADRATURE_ORDER):
     """The P2 basis of a scikit-fem mesh; ``dofs`` (a Dofs of the same topology) is reused."""
-    return Basis(mesh, ElementTriP2(), intorder=QUADRATURE_ORDER, dofs=dofs)
+    return Basis(mesh, ElementTriP2(), intorder=intorder, dofs=dofs)
+
+
+def restricted(basis, elements):
+    """The basis on ``elements`` only (indices, or a subdomain name of the mesh), sharing the
+    dofs, mapping and quadrature of ``basis`` (CellBasis.with_elements would renumber the dofs
+    of a mesh whose facets are not yet built)."""
+    return CellBasis(basis.mesh, basis.elem, mapping=basis.mapping,
+                     quadrature=(basis.X, basis.W), elements=elements, dofs=basis.dofs)
+
+
+def interpolate(basis, a):
+    """A dof vector at the quadrature points: the DiscreteField (value, grad) of
+    ``basis.interpolate(a)``, summed from the same shape functions (``basis.basis``).
+
+    scikit-fem's interpolate first splits the vector into its components with a ``np.unique``
+    of all element dofs, 17 of its 25 ms on the default mesh; a P2 potential has one component,
+    and Newton's line search interpolates a few times per step.
+    """
+    dofs = basis.element_dofs
+    value, gradient = 0.0, 0.0
+    for j, (phi,) in enumerate(basis.basis):
+        coefficient = a[dofs[j]][:, None]
+        value = value + coefficient * np.asarray(phi)
+        gradient = gradient + coefficient * phi.grad
+    return DiscreteField(value, gradient)
 
 
 def p2_basis(tagged_mesh):

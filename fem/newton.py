@@ -27,6 +27,7 @@ import numpy as np
 from scipy.sparse.linalg import LinearOperator, cg
 
 from fem.materials import energy_density
+from fem.mesh import interpolate
 
 FORCING_MAX = 1e-2  # largest relative tolerance of an inexact (CG) Newton step
 
@@ -122,7 +123,9 @@ class TangentFactors:
             def count(_):
                 iterations[0] += 1
 
-            x, info = cg(tangent, rhs, rtol=rtol, atol=0.0, maxiter=self.max_cg,
+            # scipy's cg tests the residual before each iteration, so max_cg + 1 lets the
+            # max_cg-th update be tested (the budget is max_cg updates)
+            x, info = cg(tangent, rhs, rtol=rtol, atol=0.0, maxiter=self.max_cg + 1,
                          M=LinearOperator(tangent.shape, matvec=kept, dtype=float),
                          callback=count)
             self.cg_iterations += iterations[0]
@@ -143,7 +146,7 @@ class _State:
     def __init__(self, problem, x, load):
         self.x = x
         self.a = problem.system.expand(x)
-        self.field = problem.basis.interpolate(self.a)
+        self.field = interpolate(problem.basis, self.a)
         self.b2 = problem.formulation.b_squared(self.field, problem.points)
         w = energy_density(problem.materials, self.b2)
         self.energy = float(problem.formulation.energy.assemble(problem.basis, energy=w)

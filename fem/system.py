@@ -29,6 +29,8 @@ class InteriorSystem:
         The P2 basis of one mesh of the topology.
     dirichlet : ndarray of int
         Dofs where A = 0 (the far boundary, and the axis of an axisymmetric model).
+    formulation : str
+        Name of the formulation whose conditions these are (a system serves that one only).
 
     Attributes
     ----------
@@ -45,7 +47,8 @@ class InteriorSystem:
         True when the unknowns are in nested-dissection order (SuperLU then keeps it).
     """
 
-    def __init__(self, basis, dirichlet):
+    def __init__(self, basis, dirichlet, formulation="planar"):
+        self.formulation = formulation
         self.n_dofs = basis.N
         self.dofs = basis.dofs
         self.triangles = basis.mesh.t.copy()

@@ -170,7 +170,7 @@ def test_the_solver_forms_equal_forms_written_here():
     a = rng.standard_normal(basis.N)
     field = basis.interpolate(a)
     ref = skfem_tangent.assemble(basis, nu=nu, dnu=dnu, ga=field.grad)
-    ours = forms.tangent.assemble(basis, nu=nu, dnu=dnu, a=field)
+    ours = forms.tangent.assemble(basis, **forms.tangent_fields(nu, dnu, field))
     assert abs(ours - ref).max() < 1e-12 * abs(ref).max()
     internal = forms.internal.assemble(basis, nu=nu, a=field)
     assert np.allclose(internal, skfem_tangent.assemble(basis, nu=nu, dnu=0 * dnu,

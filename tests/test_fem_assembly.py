@@ -15,7 +15,7 @@ from skfem import Basis, BilinearForm, ElementTriP2, LinearForm, MeshTri, conden
 from skfem.helpers import dot, grad
 
 from fem import MU0, MagnetostaticProblem, Materials
-from fem.mesh import FAR, p2_dof_count, skfem_mesh
+from fem.mesh import FAR, interpolate, p2_dof_count, skfem_mesh
 from fem.ordering import lattice_indices, nested_dissection
 from fem.system import InteriorSystem
 from geometry import MeshSpacing, mesh_section, section_example
@@ -154,3 +154,12 @@ def test_lattice_check_declines_a_repeated_point():
     points = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
     assert lattice_indices(points) is None
     assert lattice_indices(np.array([[0.0, 1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0]])) is not None
+
+
+def test_the_interpolation_of_the_solver_is_scikit_fems(section_mesh):
+    # fem.mesh.interpolate (no component split) against Basis.interpolate: value and gradient
+    basis = MagnetostaticProblem(section_mesh, Materials(), DENSITY).basis
+    a = np.random.default_rng(4).standard_normal(basis.N)
+    ours, ref = interpolate(basis, a), basis.interpolate(a)
+    assert np.allclose(np.asarray(ours), np.asarray(ref), rtol=0, atol=1e-12 * abs(a).max())
+    assert np.allclose(ours.grad, ref.grad, rtol=0, atol=1e-12 * abs(ref.grad).max())

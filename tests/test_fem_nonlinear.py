@@ -132,8 +132,8 @@ def test_the_kept_linear_entries_give_the_whole_tangent():
     for current in (0.5, 2.0):
         a = problem.basis.interpolate(problem.solve(current).a)
         nu, dnu = problem.reluctivity(problem.formulation.b_squared(a))
-        whole = problem.element_matrices(problem.formulation.tangent, problem.basis, nu=nu,
-                                         dnu=dnu, a=a)
+        fields = problem.formulation.tangent_fields(nu, dnu, a, problem.points)
+        whole = problem.element_matrices(problem.formulation.tangent, problem.basis, **fields)
         np.testing.assert_allclose(problem.tangent_matrices(nu, dnu, a), whole,
                                    rtol=1e-12, atol=1e-12 * np.abs(whole).max())
 
