@@ -82,6 +82,11 @@ def energy(w):
     return TWO_PI * w.x[1] * w.energy
 
 
+def linkage(w):
+    """2 pi int A J1 r dr dz, Wb: the flux linkage of a coil with J1 = sign N / S per ampere."""
+    return TWO_PI * w.x[1] * w.a * w.j
+
+
 class Axisymmetric:
     """A_phi formulation of an axisymmetric model on the (z, r) = (x, y) drawing.
 
@@ -91,12 +96,14 @@ class Axisymmetric:
     """
 
     name = "axisymmetric"
+    per_unit_length = False  # extensive results per metre of depth (fem.inductance)
     quadrature_order = 4
     stiffness = BilinearForm(stiffness, nthreads=ASSEMBLY_THREADS)
     tangent = BilinearForm(tangent)
     internal = LinearForm(internal)
     source = LinearForm(source)
     energy = Functional(energy)
+    linkage = Functional(linkage)
 
     def measure(self, basis):
         """2 pi r times the quadrature weights and Jacobian, m^3: volume means of the rings."""

@@ -9,7 +9,8 @@ to ``assemble`` as arrays of shape (n_elements, n_quadrature_points):
   m/H (``tangent_reluctivity``, from nu and its derivative d nu / d(|B|^2));
 * ``w.a``: the current potential A_z as a field (``basis.interpolate``), Wb/m;
 * ``w.j``: the coil current density J_z, A/m^2;
-* ``w.energy``: the magnetic energy density, J/m^3.
+* ``w.energy``: the magnetic energy density, J/m^3;
+* ``w.j`` in ``linkage``: the current density per ampere, 1/m^2.
 
 In the plane B = curl A_z = (dA/dy, -dA/dx), so B . curl u = grad A . grad u and
 |B|^2 = |grad A|^2: the forms read as the Laplacian weighted by nu.
@@ -55,6 +56,12 @@ def energy(w):
     return w.energy
 
 
+def linkage(w):
+    """int A J1, Wb/m: the flux linkage per unit depth of a coil with J1 = sign N / S (1/m^2)
+    per ampere (fem.inductance)."""
+    return w.a * w.j
+
+
 # nthreads: the 36 local-matrix entries of P2 split over two threads (numpy releases the GIL),
 # 0.144 s -> 0.085 s for the stiffness at 200k unknowns (benchmarks/peers_ngsolve.py), which a
 # linear sweep assembles in one process. The tangent stays on one thread: a saturating sweep
@@ -66,3 +73,4 @@ TANGENT = BilinearForm(tangent)
 INTERNAL = LinearForm(internal)
 SOURCE = LinearForm(source)
 ENERGY = Functional(energy)
+LINKAGE = Functional(linkage)

@@ -20,12 +20,14 @@ class Planar:
     """
 
     name = "planar"
+    per_unit_length = True  # extensive results per metre of depth (fem.inductance)
     quadrature_order = 2  # the 3-point rule: exact for the P2 stiffness with P0 nu (§1.5)
     stiffness = forms.STIFFNESS
     tangent = forms.TANGENT
     internal = forms.INTERNAL
     source = forms.SOURCE
     energy = forms.ENERGY
+    linkage = forms.LINKAGE
 
     def measure(self, basis):
         """Quadrature weights times the Jacobian, m^2 (per unit depth), for means."""

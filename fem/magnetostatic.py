@@ -19,7 +19,8 @@ from skfem import DiscreteField
 from fem.formulation import Planar
 from fem.induction import element_mean_induction, film_means, peak_induction
 from fem.linear_solver import factorized_solve
-from fem.materials import current_density, material_groups, region_materials, reluctivity
+from fem.materials import (current_density, energy_density, material_groups, region_materials,
+                           reluctivity)
 from fem.mesh import (FAR, basis_of, interpolate, p2_basis, p2_dof_count, p2_dofs, restricted,
                       skfem_mesh)
 from fem.newton import NewtonSettings, solve_nonlinear
@@ -142,6 +143,10 @@ class MagnetostaticProblem:
     ----------
     basis : skfem.CellBasis
         The P2 basis (fem.mesh): regions are the subdomains of ``basis.mesh`` by name.
+    unit_density : ndarray, shape (n_elements,)
+        Coil current density per ampere of coil current, 1/m^2 (sign N / S in a coil).
+    coils : tuple of int
+        The coil tags.
     """
 
     def __init__(self, tagged_mesh, materials, density_per_ampere, formulation=None,
@@ -162,9 +167,11 @@ class MagnetostaticProblem:
         signs = self.regions.coil_signs() if signs is None else signs
         turns = {t: r.turns for t, r in self.regions.regions.items()
                  if r.is_coil and r.turns is not None}
-        j = current_density(self.tags, density_per_ampere, 1.0, signs, turns,
-                            self.basis.dx.sum(axis=1))
-        self._unit_load = self.formulation.source.assemble(self.basis, j=self.at_points(j))
+        self.unit_density = current_density(self.tags, density_per_ampere, 1.0, signs, turns,
+                                            self.basis.dx.sum(axis=1))
+        self.coils = tuple(signs)
+        self._unit_load = self.formulation.source.assemble(
+            self.basis, j=self.at_points(self.unit_density))
         self._linear_stiffness = None
         if self.is_linear:
             self._linear_stiffness = self.element_matrices(self.formulation.stiffness,
@@ -240,6 +247,21 @@ class MagnetostaticProblem:
         entries[:, :, saturating] = self.element_matrices(self.formulation.tangent, basis,
                                                           **fields)
         return entries
+
+    def tangent_matrix(self, field):
+        """Interior matrix of Newton's tangent at ``field`` (the stiffness when linear), 1/H:
+        the derivative of the interior residual with respect to A."""
+        if self.is_linear:
+            return self.system.matrix(self._linear_stiffness)
+        a = interpolate(self.basis, field.a)
+        nu, dnu = self.reluctivity(self.formulation.b_squared(a, self.points))
+        return self.system.matrix(self.tangent_matrices(nu, dnu, a))
+
+    def energy(self, field):
+        """Magnetic energy of ``field``: int W(|B|^2), J/m (planar) or J (axisymmetric)."""
+        a = interpolate(self.basis, field.a)
+        w = energy_density(self.materials, self.formulation.b_squared(a, self.points))
+        return float(self.formulation.energy.assemble(self.basis, energy=w))
 
     def field(self, a, current, iterations=0, residuals=()):
         """FieldSolution of the potential ``a`` (Wb/m) at ``current`` (A)."""
