@@ -275,7 +275,7 @@ def checked_out(revision):
 def run_hand_path(folder, resolution, repeat):
     """The earlier mrcal in ``folder`` on the mesh of ``resolution``: its times and film means."""
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder}
-    out = subprocess.run([sys.executable, "-c", HAND_DRIVER, folder, repr(resolution),
+    out = subprocess.run([sys.executable, "-c", HAND_DRIVER, folder, repr(float(resolution)),
                           str(repeat)], check=True, capture_output=True, text=True, env=env)
     return json.loads(out.stdout.strip().splitlines()[-1])
 

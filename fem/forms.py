@@ -17,12 +17,13 @@ In the plane B = curl A_z = (dA/dy, -dA/dx), so B . curl u = grad A . grad u and
 """
 
 from skfem import BilinearForm, Functional, LinearForm
-from skfem.helpers import dot, grad
+from skfem.helpers import grad
 
 
 def stiffness(u, v, w):
     """int nu grad u . grad v: the system matrix of linear materials, 1/H."""
-    return w.nu * dot(grad(u), grad(v))
+    gu, gv = grad(u), grad(v)  # the dot product written out: helpers.dot's einsum is slower
+    return w.nu * (gu[0] * gv[0] + gu[1] * gv[1])
 
 
 def tangent(u, v, w):
@@ -43,7 +44,8 @@ def tangent_reluctivity(nu, dnu, grad_a):
 
 def internal(v, w):
     """int nu grad A . grad v, A: Newton's residual is internal - source."""
-    return w.nu * dot(grad(w.a), grad(v))
+    ga, gv = grad(w.a), grad(v)
+    return w.nu * (ga[0] * gv[0] + ga[1] * gv[1])
 
 
 def source(v, w):

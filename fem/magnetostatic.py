@@ -21,8 +21,8 @@ from fem.induction import element_mean_induction, film_means, peak_induction
 from fem.linear_solver import factorized_solve
 from fem.materials import (current_density, energy_density, material_groups, region_materials,
                            reluctivity)
-from fem.mesh import (FAR, basis_of, interpolate, p2_basis, p2_dof_count, p2_dofs, restricted,
-                      skfem_mesh)
+from fem.mesh import (FAR, basis_of, far_facets, interpolate, named, p2_basis, p2_dof_count,
+                      p2_dofs, p2_numbering, restricted, topology)
 from fem.newton import NewtonSettings, solve_nonlinear
 from fem.system import InteriorSystem
 from geometry.regions import BUILT_IN, RegionTable
@@ -179,16 +179,15 @@ class MagnetostaticProblem:
         self._tangent_parts = None
 
     def _discretise(self, tagged_mesh, system):
-        """The basis of the mesh and its interior system (``system``'s when it fits)."""
+        """The basis of the mesh and its interior system (``system``'s when it fits: then its
+        dof numbering and far facets serve, and no facet of this mesh is built)."""
         kind, order = self.formulation.name, self.formulation.quadrature_order
-        if system is not None and system.formulation != kind:
-            system = None  # the axis condition differs
-        mesh = skfem_mesh(tagged_mesh, far=system.far if system is not None else None)
-        if system is not None and system.fits(mesh.t):
-            return basis_of(mesh, system.dofs, order), system
-        if system is not None:  # another topology: its far facets do not apply
-            mesh = skfem_mesh(tagged_mesh)
-        basis = basis_of(mesh, intorder=order)
+        mesh = topology(tagged_mesh)
+        if system is not None and system.formulation == kind and system.fits(mesh.t):
+            return basis_of(named(mesh, tagged_mesh, system.far), system.dofs, order), system
+        dofs = p2_numbering(mesh)
+        basis = basis_of(named(mesh, tagged_mesh, far_facets(mesh, tagged_mesh.far_boundary)),
+                         dofs, order)
         dirichlet = basis.get_dofs(FAR).flatten()
         axis = self.formulation.axis_facets(mesh)
         if axis is not None:

@@ -11,7 +11,7 @@ sampled at the same points (docs/theory.md §1.5).
 from dataclasses import dataclass
 
 import numpy as np
-from skfem import Basis, CellBasis, DiscreteField, ElementTriP2, MeshTri
+from skfem import Basis, CellBasis, DiscreteField, Dofs, ElementTriP2, MeshTri
 
 from geometry.errors import GeometryError
 
@@ -38,9 +38,13 @@ def region_subdomains(tagged_mesh):
 
 def far_facets(mesh, far_boundary):
     """Facet indices of the far boundary: the vertex pairs ``far_boundary`` (2, n_edges), or
-    every boundary facet when None; GeometryError naming ``far_boundary`` if a pair is no edge."""
+    every boundary facet when None; GeometryError naming ``far_boundary`` if a pair is no edge.
+    """
     if far_boundary is None:
-        return mesh.boundary_facets()
+        # the facets of one triangle only; Mesh.boundary_facets builds the facet-to-triangle
+        # map first, 0.2 s at 200k unknowns against a few ms for this count
+        counts = np.bincount(mesh.t2f.ravel(), minlength=mesh.facets.shape[1])
+        return np.flatnonzero(counts == 1)
     n = mesh.nvertices
     pairs = np.sort(np.asarray(far_boundary, dtype=np.int64), axis=0)
     wanted = pairs[0] * n + pairs[1]
@@ -51,16 +55,27 @@ def far_facets(mesh, far_boundary):
     return found
 
 
-def skfem_mesh(tagged_mesh, far=None):
-    """The MeshTri of a tagged mesh with its named subdomains and far boundary.
-
-    ``far`` (facet indices) skips the search of the far boundary (a mesh of a known topology).
-    """
-    mesh = MeshTri(np.ascontiguousarray(tagged_mesh.points, dtype=float),
+def topology(tagged_mesh):
+    """The plain MeshTri of a tagged mesh (vertices of each triangle sorted)."""
+    return MeshTri(np.ascontiguousarray(tagged_mesh.points, dtype=float),
                    np.ascontiguousarray(tagged_mesh.triangles), sort_t=True)
-    mesh = mesh.with_subdomains(region_subdomains(tagged_mesh))
-    far = far_facets(mesh, tagged_mesh.far_boundary) if far is None else far
-    return mesh.with_boundaries({FAR: far})
+
+
+def p2_numbering(mesh):
+    """The P2 dofs of a MeshTri (builds and keeps its facets)."""
+    return Dofs(mesh, ElementTriP2())
+
+
+def named(mesh, tagged_mesh, far):
+    """``mesh`` with the regions of ``tagged_mesh`` as subdomains and the facets ``far`` as the
+    boundary FAR. (A copy: the facets built on ``mesh`` stay there, with its Dofs.)"""
+    return mesh.with_subdomains(region_subdomains(tagged_mesh)).with_boundaries({FAR: far})
+
+
+def skfem_mesh(tagged_mesh):
+    """The MeshTri of a tagged mesh with its named subdomains and far boundary."""
+    mesh = topology(tagged_mesh)
+    return named(mesh, tagged_mesh, far_facets(mesh, tagged_mesh.far_boundary))
 
 
 def basis_of(mesh, dofs=None, intorder=QUADRATURE_ORDER):
@@ -123,6 +138,5 @@ def p2_dofs(tagged_mesh):
 
 def p2_dof_count(tagged_mesh):
     """Number of P2 degrees of freedom of a mesh: vertices plus edges (no basis is built)."""
-    mesh = MeshTri(np.ascontiguousarray(tagged_mesh.points, dtype=float),
-                   np.ascontiguousarray(tagged_mesh.triangles))
+    mesh = topology(tagged_mesh)
     return mesh.nvertices + mesh.facets.shape[1]

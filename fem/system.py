@@ -54,7 +54,9 @@ class InteriorSystem:
         self.triangles = basis.mesh.t.copy()
         self.dirichlet = np.unique(dirichlet)
         self.far = basis.mesh.boundaries[FAR]
-        interior = basis.complement_dofs(self.dirichlet)
+        free = np.ones(self.n_dofs, dtype=bool)  # Basis.complement_dofs: a setdiff1d, 0.25 s
+        free[self.dirichlet] = False
+        interior = np.flatnonzero(free)
         perm = nested_dissection(basis.doflocs, interior)
         self.ordered = perm is not None
         self.unknowns = interior[perm] if self.ordered else interior
