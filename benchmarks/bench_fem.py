@@ -95,7 +95,8 @@ def current_source(v, w):
 
 
 def skfem_condensed_system(mesh, basis):
-    """The former path: skfem assemble (COO -> CSR), condense, order, permute (the baseline)."""
+    """scikit-fem used plainly: assemble (COO -> CSR), condense, order, permute (the baseline
+    of mrcal's kept pattern, fem.system)."""
     groups = material_groups(mesh.tags, region_materials(Materials()))
     nu, _ = reluctivity(groups, np.zeros(basis.dx.shape))
     K = reluctivity_laplacian.assemble(basis, nu=nu)

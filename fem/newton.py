@@ -15,7 +15,8 @@ falls quadratically.
 A sweep solves many nearby problems: the same current at the next eccentricity, on the same
 pattern and ordering. Its tangents differ little, so :class:`TangentFactors` keeps the last
 factorisation per current and solves each later step by conjugate gradients
-(``scipy.sparse.linalg.cg``) preconditioned with it (a ``LinearOperator``): a few pairs of triangular solves instead of a factorisation, which is 70 % of a Newton step.
+(``scipy.sparse.linalg.cg``) preconditioned with it (a ``LinearOperator``): a few pairs of
+triangular solves instead of a factorisation, which is 70 % of a Newton step.
 The step is solved to the forcing tolerance min(0.01, relative residual), which keeps Newton's
 convergence quadratic (an inexact Newton method, docs/theory.md §9.2).
 """

@@ -6,6 +6,12 @@ diagonal. The dofs on a grid line (an even lattice line) separate the cells on i
 so recursive bisection along grid lines gives a nested-dissection ordering: the fill of a
 Cholesky/LU factor then grows like n log n and the work like n^1.5, against roughly n^2 for the
 minimum-degree orderings that SuperLU offers (measured in benchmarks/bench_fem.py).
+
+Kept after the FEM came back onto scikit-fem (issue 19) because SuperLU's own orderings lose
+clearly: on the default section's extreme position, SuperLU in symmetric mode factorised 50 393
+unknowns in 0.47 s with this ordering, 1.15 s with MMD_AT_PLUS_A and 2.22 s with COLAMD; 198 765
+unknowns in 2.5 s, 28 s and 21.5 s (one run, 1 BLAS thread, on a 2-core machine loaded by other
+work: the ratios are what counts).
 """
 
 import numpy as np

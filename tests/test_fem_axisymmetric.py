@@ -49,15 +49,21 @@ def solenoid(size=1e-3):
                    ((-LENGTH / 2, LENGTH / 2), (0.0, RADIUS + THICKNESS)), size, TURNS)
 
 
-def test_a_long_solenoid_has_mu0_n_i_over_l_inside():
+@pytest.fixture(scope="module")
+def solenoid_field():
+    mesh = solenoid()
+    return mesh, MagnetostaticProblem(mesh, Materials(), 0.0,
+                                      formulation=Axisymmetric()).solve(1.0)
+
+
+def test_a_long_solenoid_has_mu0_n_i_over_l_inside(solenoid_field):
     # the mean axial B over a small probe at the centre, against the exact centre field of a
     # finite thick solenoid, mu0 J l/2 [asinh(2 r / l)] from a to a + t (0.1 %: the P2 error
     # on 1 mm cells and the probe's extent, r < 0.4 a, where B_z varies by < 0.1 %; measured
     # 2.5e-5), and against the long-solenoid limit mu0 N I / l, which it approaches to 0.6 %
     # at l / a = 20 (2 %: the finite-length factor); B_r vanishes there (mirror symmetry). The
     # planar model of the same drawing (two straight sheets) gives 6.5 % less
-    field = MagnetostaticProblem(solenoid(), Materials(), 0.0,
-                                 formulation=Axisymmetric()).solve(1.0)
+    mesh, field = solenoid_field
     b_axial = field.film_means()[PROBE][1]
     j = TURNS / (LENGTH * THICKNESS)
     exact = MU0 * j * LENGTH / 2 * (np.arcsinh(2 * (RADIUS + THICKNESS) / LENGTH)
@@ -67,7 +73,7 @@ def test_a_long_solenoid_has_mu0_n_i_over_l_inside():
     probe = field.tags == PROBE
     assert np.abs(field.by[probe]).max() < 1e-3 * b_axial
     # the planar model of the same drawing is a pair of straight sheets: another field
-    planar = MagnetostaticProblem(solenoid(), Materials(), 0.0).solve(1.0)
+    planar = MagnetostaticProblem(mesh, Materials(), 0.0).solve(1.0)
     assert abs(planar.film_means()[PROBE][1] / b_axial - 1) > 0.05
 
 
@@ -181,12 +187,11 @@ def test_an_exactly_linear_curve_reproduces_the_axisymmetric_linear_solve():
     assert np.linalg.norm(newton.a - direct.a) < 1e-9 * np.linalg.norm(direct.a)
 
 
-def test_flux_lines_are_contours_of_r_a_phi():
+def test_flux_lines_are_contours_of_r_a_phi(solenoid_field):
     # the flux through the circle of radius r at height z is 2 pi r A_phi (Stokes): at the
     # solenoid's mid-plane it equals int B_z 2 pi r dr out to r, here to the probe's radius
     # (B_z uniform there to 0.1 %; 0.5 %)
-    mesh = solenoid()
-    field = MagnetostaticProblem(mesh, Materials(), 0.0, formulation=Axisymmetric()).solve(1.0)
+    mesh, field = solenoid_field
     psi = flux_function(mesh.points, field.a_vertices)
     at = np.flatnonzero((mesh.points[0] == 0.0) & np.isclose(mesh.points[1], 0.004))
     b_axial = field.film_means()[PROBE][1]

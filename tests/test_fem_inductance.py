@@ -1,4 +1,4 @@
-"""The coil's flux linkage and inductances: energy, a long solenoid, the derivative in saturation."""
+"""The coil's flux linkage and inductances: the energy, a long solenoid, saturation."""
 
 import numpy as np
 import pytest
@@ -10,7 +10,7 @@ from fem.inductance import coil_inductance, differential_inductance, flux_linkag
 from fem.newton import NewtonSettings
 from geometry import MeshSpacing, mesh_section, section_example
 
-from test_fem_axisymmetric import LENGTH, RADIUS, THICKNESS, TURNS, solenoid
+from test_fem_axisymmetric import LENGTH, RADIUS, THICKNESS, TURNS, pot_core, solenoid
 
 EXTREME = 2.25e-3
 
@@ -21,7 +21,7 @@ def test_the_flux_linkage_of_linear_materials_is_twice_the_energy_over_i_squared
     # planar section (per metre of depth) and the axisymmetric solenoid; 1e-9: the solver's
     # round-off on the steel/air contrast
     section = section_example(EXTREME)
-    planar = MagnetostaticProblem(mesh_section(section, MeshSpacing(resolution=0.5)),
+    planar = MagnetostaticProblem(mesh_section(section, MeshSpacing(resolution=0.3)),
                                   Materials(), section.current_density_per_ampere)
     ring = MagnetostaticProblem(solenoid(2e-3), Materials(), 0.0, formulation=Axisymmetric())
     for problem in (planar, ring):
@@ -57,25 +57,26 @@ def test_the_solenoid_inductance_is_the_long_solenoid_one_less_its_end_correctio
     # L / L_long against Wheeler's end correction 1 / (1 + 0.9 a / l) of a single-layer coil of
     # mean radius a (0.953 here); measured 0.952. 1 %: Wheeler's formula is good to about 1 %
     # for l > 0.8 a, and the winding is 2 mm thick, not a sheet
-    ring = MagnetostaticProblem(solenoid(), Materials(), 0.0, formulation=Axisymmetric())
+    ring = MagnetostaticProblem(solenoid(2e-3), Materials(), 0.0, formulation=Axisymmetric())
     inductance = coil_inductance(ring, [1.0]).apparent_H[0]
     wheeler = 1.0 / (1.0 + 0.9 * (RADIUS + THICKNESS / 2) / LENGTH)
     assert inductance / long_solenoid_inductance() == pytest.approx(wheeler, rel=0.01)
 
 
 def test_the_differential_inductance_in_saturation_is_the_derivative_of_the_flux_linkage():
-    # dPsi/dI from the tangent solve against the central difference of Psi at 2 +- 0.01 A
-    # (1e-4: O(delta^2) truncation and the Newton tolerance, both below 1e-6 here); saturation
-    # makes it smaller than the apparent inductance Psi / I
-    saturating = Materials(steel=BH_CURVES["aisi_1010"], mr_fluid=BH_CURVES["lord_mrf_132dg"])
+    # the saturating pot core at 3000 ampere-turns (the post beyond its knee): dPsi/dI from the
+    # tangent solve against the central difference of Psi at 30 +- 0.1 A (1e-4: O(delta^2)
+    # truncation and the Newton tolerance, both below 1e-6 here); saturation makes it smaller
+    # than the apparent inductance Psi / I
+    materials = Materials(mu_r_mr_fluid=1.0, steel=BH_CURVES["aisi_1010"])
     tight = NewtonSettings(residual_tol=1e-10, update_tol=1e-9)
-    problem = MagnetostaticProblem(mesh_section(section_example(EXTREME), MeshSpacing(
-        resolution=0.5)), saturating, 1.76e6, newton=tight)
-    fields = problem.solve_currents([1.99, 2.0, 2.01])
+    problem = MagnetostaticProblem(pot_core(2e-3), materials, 0.0, formulation=Axisymmetric(),
+                                   newton=tight)
+    fields = problem.solve_currents([29.9, 30.0, 30.1])
     psi = {i: flux_linkage(problem, f) for i, f in fields.items()}
-    central = (psi[2.01] - psi[1.99]) / 0.02
-    exact = differential_inductance(problem, fields[2.0])
+    central = (psi[30.1] - psi[29.9]) / 0.2
+    exact = differential_inductance(problem, fields[30.0])
     assert exact == pytest.approx(central, rel=1e-4)
-    assert exact < 0.9 * psi[2.0] / 2.0
-    result = coil_inductance(problem, [2.0], fields)
-    assert result.differential_H[0] == exact and result.apparent_H[0] == psi[2.0] / 2.0
+    assert exact < 0.9 * psi[30.0] / 30.0
+    result = coil_inductance(problem, [30.0], fields)
+    assert result.differential_H[0] == exact and result.apparent_H[0] == psi[30.0] / 30.0
