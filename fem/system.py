@@ -8,8 +8,9 @@ data re-summed by scipy's compiled COO -> CSC conversion.
 
 This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
 value is 0), in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
-matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s
-(benchmarks/peers_ngsolve.py), which is a third of the assembly. tests/test_fem_assembly.py
+matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s, a third of the
+assembly (measured by benchmarks/bench_fem.py, part 1). scipy's L + L^T drops the entries that
+cancel exactly, as scikit-fem's assembly does, so the factorisation sees the same structure. tests/test_fem_assembly.py
 checks the matrix against scikit-fem's ``assemble`` + ``condense``.
 """
 
