@@ -51,6 +51,14 @@ UNITS = {
     "m_per_s2": ("acceleration", 1.0, "m/s²"),
     "kg_m": ("imbalance", 1.0, "kg m"),
     "g_mm": ("imbalance", 1e-6, "g mm"),
+    "H": ("inductance", 1.0, "H"),
+    "mH": ("inductance", 1e-3, "mH"),
+    "ohm": ("resistance", 1.0, "Ω"),
+    "V": ("voltage", 1.0, "V"),
+    "Wb": ("flux", 1.0, "Wb"),
+    "mWb": ("flux", 1e-3, "mWb"),
+    # a Celsius temperature stays in degC (an offset, not a factor, separates it from K)
+    "degC": ("temperature_celsius", 1.0, "°C"),
 }
 
 

@@ -30,6 +30,8 @@ from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
+from mrcal.stages.coil_drive import (coil_response, drive_summary, peaks_side_by_side,
+                                     switch_delays)
 
 log = logging.getLogger("mrcal")
 
@@ -94,6 +96,7 @@ class RunUps(Mapping):
     study: object
     cases: dict
     summary: dict
+    coil: dict = dataclasses.field(default_factory=dict)  # case -> coil columns ('rl' only)
 
     def __getitem__(self, name):
         return self.cases[name]
@@ -128,9 +131,15 @@ class RunUps(Mapping):
             for name, case in self.cases.items():
                 if case.columns:
                     write_csv(folder / f"case_{name}.csv", case.columns)
+            for name, columns in self.coil.items():
+                write_csv(folder / f"coil_{name}.csv", columns)
             write_json(folder / "summary.json", self.summary)
             if outputs_section["figures"] and self.cases and complete:
-                for name, fig in self.figures().items():
+                figures = self.figures()
+                if self.coil:
+                    from mrcal.report.coil_figures import figure_coil
+                    figures["coil_current.png"] = figure_coil(self.coil)
+                for name, fig in figures.items():
                     save_figure(fig, folder / name, dpi=int(outputs_section["dpi"]))
 
 
@@ -213,23 +222,48 @@ def simulate(study, law=None, options=SimulateOptions()):
     summary = {"quick": options.quick, "law": law.summary(),
                "damper_model": setup.damper.model, "critical_speeds": critical_speeds(setup),
                "cases": {}}
-    cases = {}
+    cases, coil = {}, {}
     started = time.perf_counter()
-    for name, current in setup.currents.items():
-        system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
-                       setup.min_film)
-        log.info("case %s: integrating %.3g s of run-up", name, setup.end_time)
-        try:
-            result = run_case(setup, system, name)
-        except (FilmContactError, IntegrationFailure) as error:
-            raise _stopped(study, summary, cases, name, system, error) from error
-        columns = result.outputs(system)
-        cases[name] = RunUpCase(name, columns, case_summary(columns, result))
+    for name, command in setup.currents.items():
+        current = command if setup.drive is None else coil_response(setup, command)
+        cases[name] = _run(study, setup, summary, cases, name, current)
         summary["cases"][name] = cases[name].summary
-        _log_case(cases[name], result.wall_time)
+        if setup.drive is not None:
+            coil[name] = current.columns(cases[name].time)
+    if setup.drive is not None:
+        summary["coil"] = _coil_summary(study, setup, summary, cases, coil)
     summary["wall_time_s"] = time.perf_counter() - started
     summary.update(_findings(study, setup, cases, summary["critical_speeds"]))
-    return RunUps(study, cases, summary)
+    return RunUps(study, cases, summary, coil)
+
+
+def _run(study, setup, summary, cases, name, current):
+    """The :class:`RunUpCase` of one case driven by ``current`` (raises RunStopped)."""
+    system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
+                   setup.min_film)
+    log.info("case %s: integrating %.3g s of run-up", name, setup.end_time)
+    try:
+        result = run_case(setup, system, name)
+    except (FilmContactError, IntegrationFailure) as error:
+        raise _stopped(study, summary, cases, name, system, error) from error
+    columns = result.outputs(system)
+    case = RunUpCase(name, columns, case_summary(columns, result))
+    _log_case(case, result.wall_time)
+    return case
+
+
+def _coil_summary(study, setup, summary, cases, coil):
+    """summary.json's "coil": the drive, each case's switch delays and, for the paper's cases,
+    the controlled peaks with the ideal current beside the R-L ones (one more run-up)."""
+    c = study.si("current")
+    out = {"drive": drive_summary(setup.drive)}
+    if "controlled" in coil:
+        out["controlled_switch"] = switch_delays(coil["controlled"], c["low"], c["high"])
+    if c["cases"] == "paper":
+        ideal = _run(study, setup, summary, cases, "controlled_ideal",
+                     setup.currents["controlled"])
+        out["controlled_peaks"] = peaks_side_by_side(ideal.summary, cases["controlled"].summary)
+    return out
 
 
 def _log_case(case, wall_time):

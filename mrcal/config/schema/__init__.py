@@ -7,9 +7,10 @@ which builds its library objects so that every cross-field check runs before any
 import importlib
 
 MODULES = ("mrcal.config.schema.magnetics", "mrcal.config.schema.dynamics",
-           "mrcal.config.schema.outputs", "mrcal.config.schema.bearing")
+           "mrcal.config.schema.outputs", "mrcal.config.schema.bearing",
+           "mrcal.config.schema.coil")
 # outputs first: its [limits] checks bound the sizes that the other checks allocate
-VALIDATION_ORDER = (MODULES[2], MODULES[0], MODULES[1], MODULES[3])
+VALIDATION_ORDER = (MODULES[2], MODULES[0], MODULES[1], MODULES[3], MODULES[4])
 
 
 def _modules(order=MODULES):

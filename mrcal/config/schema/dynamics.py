@@ -118,6 +118,7 @@ class Setup:
     bearing_stiffness: float
     campbell_speeds: np.ndarray
     min_film: float
+    drive: object = None  # the coil drive of current.dynamics = 'rl' (dynamics.coil.CoilDrive)
 
 
 def run_speed_range(study):
@@ -172,6 +173,8 @@ def build_damper(study, law):
 
 def build_cases(study, law, quick=False):
     """Build rotor, damper, profiles and settings (every check runs here, before computing)."""
+    from mrcal.config.schema.coil import build_drive
+
     scale = QUICK_TIME_SCALE if quick else 1.0
     damper = build_damper(study, law)
     rotor = study.build("rotor", RigidRotor)
@@ -181,7 +184,7 @@ def build_cases(study, law, quick=False):
     return Setup(rotor, damper, speed, end_time, build_currents(study, scale), settings,
                  study.si("rotor")["bearing_stiffness"],
                  np.linspace(0.0, s["campbell_max_speed"], max(int(s["campbell_points"]), 2)),
-                 study.si("damper")["min_film"])
+                 study.si("damper")["min_film"], build_drive(study, law))
 
 
 
@@ -233,6 +236,11 @@ SECTIONS = {
         "yield_table_stress": Param([0.0, 20.0, 40.0, 45.0], "kPa", "yield stresses of the "
                                     "table, from 0 at 0 T", source="choice",
                                     check="nonnegative"),
+        "response_time": Param(0.0, "ms", "first-order lag of the fluid's yield stress behind "
+                               "the coil current (current.dynamics = 'rl'); 0: none, the "
+                               "paper's; published MR fluids respond in about 1-5 ms (2 ms: "
+                               "dynamics/coil/fluid_lag.py names the sources)",
+                               check="nonnegative"),
     },
     "rotor": {
         "mass": _from(_R, "mass", "kg", "positive"),
@@ -276,6 +284,11 @@ SECTIONS = {
                              "(cases = 'time_table')", source="choice", check="nonnegative"),
         "table_currents": Param([1.0, 2.0], "A", "currents of the current-vs-time table",
                                 source="choice", check="nonnegative"),
+        "dynamics": Param("ideal", None, "how the damper's current follows the command: "
+                          "'ideal' (at once, the paper's) or 'rl' (the coil's R-L circuit on a "
+                          "PI amplifier with a voltage limit, [coil] and [amplifier], and the "
+                          "fluid's lag fluid.response_time: docs/theory.md §13)",
+                          source="choice", choices=("ideal", "rl")),
     },
     "integrator": {
         "method": Param("LSODA", None, "scipy integrator: LSODA (switches between Adams and "

@@ -1,0 +1,168 @@
+"""Sections of the coil drive: [coil] (the R-L circuit) and [amplifier] (the PI current
+amplifier), used when current.dynamics = 'rl' (docs/theory.md §13).
+
+The inductance comes from the run-up's own induction law by default (the flux crossing the film
+once, Psi(I) = 2 pi R L B(c, I) per turn: the magnetic circuit the law was fitted to, saturating
+when the law does), or is given, or is a Psi(I) table (the seam for the FEM flux linkage of a
+calibration). The resistance comes from the copper wire of [geometry] at coil.temperature, or is
+given.
+"""
+
+import math
+
+import numpy as np
+
+from dynamics.coil import (Coil, CoilDrive, ConstantInductance, CopperWire, FluidLag,
+                           PIAmplifier, TabulatedFluxLinkage)
+from mrcal.config.study import Param
+from mrcal.errors import ConfigError
+
+# rows of the Psi(I) table the law gives, from 0 to LAW_TABLE_SPAN x the coil's maximum current:
+# PCHIP through 41 rows of a smooth law is far inside the chain's tolerance, and the span covers
+# the transient overshoot of a PI loop
+LAW_TABLE_ROWS = 41
+LAW_TABLE_SPAN = 1.5
+
+
+def _law_flux(study, law):
+    """Psi(I) per turn of the flux crossing the film once: 2 pi R L B(c, I) (the run-up's
+    [damper] film and law)."""
+    d = study.si("damper")
+    currents = np.linspace(0.0, LAW_TABLE_SPAN * study.si("geometry")["max_current"],
+                           LAW_TABLE_ROWS)
+    area = 2.0 * math.pi * d["radius"] * d["length"]
+    inductions = np.array([float(law.B(d["clearance"], i)) for i in currents])
+    return TabulatedFluxLinkage(tuple(currents), tuple(area * inductions))
+
+
+def _given_flux(study, law):
+    return study.build("coil", ConstantInductance, {"inductance": study.key("coil", "inductance")},
+                       turns=int(study.si("geometry")["turns"]))
+
+
+def _table_flux(study, law):
+    c = study.si("coil")
+    return study.build("coil", TabulatedFluxLinkage,
+                       {"flux_table": study.key("coil", "flux_table")},
+                       currents=c["flux_table_currents"], fluxes=c["flux_table"])
+
+
+# coil.inductance_model -> builder(study, law) of Psi(I): a new source of the flux linkage (the
+# calibration's FEM Psi(I)) is one entry here
+FLUX_MODELS = {"law": _law_flux, "given": _given_flux, "table": _table_flux}
+
+
+def mean_turn_length(geometry):
+    """2 pi times the radius of the winding's centre, m: the coil of [geometry] sits outside
+    the film, from ring_radius + clearance over its height turns / (density x width)."""
+    height = geometry["turns"] / geometry["current_density_per_ampere"] / geometry["coil_width"]
+    return 2.0 * math.pi * (geometry["ring_radius"] + geometry["clearance"] + height / 2.0)
+
+
+def _wire_resistance(study):
+    g = study.si("geometry")
+    wire = study.build("coil", CopperWire, {"diameter": study.key("geometry", "wire_diameter")},
+                       diameter=g["wire_diameter"], turns=int(g["turns"]),
+                       mean_turn_length=mean_turn_length(g))
+    return wire.resistance
+
+
+RESISTANCE_MODELS = {"wire": _wire_resistance, "given": lambda study: study.si("coil")["resistance"]}
+
+
+def build_coil(study, law):
+    """The coil of [coil]: turns of [geometry], its resistance and Psi(I)."""
+    c = study.si("coil")
+    flux = FLUX_MODELS[c["inductance_model"]](study, law)
+    return study.build("coil", Coil, turns=int(study.si("geometry")["turns"]),
+                       resistance=RESISTANCE_MODELS[c["resistance_model"]](study), flux=flux)
+
+
+def build_amplifier(study, coil):
+    """The PI amplifier of [amplifier], its gains designed for the coil at current.low."""
+    a = study.si("amplifier")
+    output = a["output_bandwidth"] or None
+    try:
+        return PIAmplifier.designed(coil, a["bandwidth"], a["max_voltage"], output,
+                                    current=study.si("current")["low"])
+    except ValueError as error:
+        field = {"output_bandwidth": "output_bandwidth", "max_voltage": "max_voltage"}.get(
+            getattr(error, "field", None), "bandwidth")
+        raise ConfigError(f"{study.key('amplifier', field)}: {error.message}") from error
+
+
+def _ideal(study, law):
+    return None
+
+
+def _rl(study, law):
+    coil = build_coil(study, law)
+    lag = study.si("fluid")["response_time"]
+    return CoilDrive(coil, build_amplifier(study, coil), FluidLag(lag) if lag > 0 else None)
+
+
+# current.dynamics -> builder(study, law) of the coil drive (None: the ideal current)
+DRIVES = {"ideal": _ideal, "rl": _rl}
+
+
+def build_drive(study, law):
+    """The coil drive of current.dynamics ('rl'), or None ('ideal')."""
+    return DRIVES[study.si("current")["dynamics"]](study, law)
+
+
+SECTIONS = {
+    "coil": {
+        "inductance_model": Param(
+            "law", None, "flux linkage Psi(I) of the coil: 'law' (the flux of the run-up's "
+            "induction law through the film, 2 pi R L B(c, I) per turn: the magnetic circuit "
+            "the law describes, a planar law's flux taken over the ring's circumference), "
+            "'given' (a constant coil.inductance) or 'table' (flux_table_currents / "
+            "flux_table, e.g. the FEM flux linkage of a calibration)", source="choice",
+            choices=tuple(FLUX_MODELS)),
+        "inductance": Param(1500.0, "mH", "inductance of the whole coil (inductance_model = "
+                            "'given'); the paper's law gives about 1.6 H at the 1 mm film",
+                            check="positive"),
+        "flux_table_currents": Param([0.0, 1.0, 2.0, 3.0], "A", "currents of the Psi(I) "
+                                     "table, from 0 (inductance_model = 'table')",
+                                     source="choice", check="nonnegative"),
+        "flux_table": Param([0.0, 6.0e-3, 11.0e-3, 13.0e-3], "Wb", "flux linkage per turn "
+                            "at each current, from 0 and increasing (saturating here)",
+                               source="choice", check="nonnegative"),
+        "resistance_model": Param("wire", None, "coil resistance: 'wire' (copper of "
+                                  "geometry.wire_diameter, geometry.turns turns of the mean "
+                                  "turn of [geometry] at coil.temperature) or 'given' "
+                                  "(coil.resistance)", source="choice",
+                                  choices=tuple(RESISTANCE_MODELS)),
+        "resistance": Param(4.0, "ohm", "coil resistance (resistance_model = 'given')",
+                            check="positive"),
+        "temperature": Param(20.0, "degC", "winding temperature of the copper resistivity "
+                             "(IEC 60028: 1/58 ohm mm^2/m at 20 degC, +0.393 %/K)"),
+    },
+    "amplifier": {
+        "bandwidth": Param(20.0, "Hz", "closed-loop bandwidth of the PI current loop (gains "
+                           "Kp = w L, Ki = w R cancel the coil's pole); 20 Hz: a 1 A step is "
+                           "voltage-limited anyway with a 1.6 H coil"),
+        "max_voltage": Param(24.0, "V", "supply voltage limit ±V_max of the amplifier: a "
+                             "common industrial 24 V supply; R I at the maximum current must "
+                             "stay below it", check="positive"),
+        "output_bandwidth": Param(0.0, "Hz", "first-order bandwidth of the amplifier's output "
+                                  "stage; 0: none (ideal voltage source)",
+                                  check="nonnegative"),
+    },
+}
+
+
+def validate(study):
+    """The drive builds, and its voltage holds the largest commanded current (R I <= V_max)."""
+    from mrcal.config.schema.dynamics import build_law
+
+    drive = build_drive(study, build_law(study))
+    if drive is None:
+        return
+    c = study.si("current")
+    largest = max(c["high"], *c["control_currents"], *c["table_currents"])
+    needed = drive.coil.resistance * largest
+    if needed > drive.amplifier.max_voltage:
+        raise ConfigError(f"{study.key('amplifier', 'max_voltage')}: {drive.amplifier.max_voltage:g}"
+                          f" V cannot hold {largest:g} A in the {drive.coil.resistance:.3g} ohm "
+                          f"coil (needs R I = {needed:.3g} V)")
