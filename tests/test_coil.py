@@ -222,3 +222,24 @@ def test_simulate_rl_on_the_realistic_rig(tmp_path):
     assert main(["simulate", "--quick", "-q", "--config", "examples/realistic.toml", "--out",
                  str(tmp_path), "--set", "current.dynamics=rl"]) == 0
     assert "coil" in json.loads((tmp_path / "summary.json").read_text())
+
+
+def test_report_block_states_the_delay_and_the_peaks_side_by_side():
+    from mrcal.report.coil_section import coil_blocks
+    from mrcal.report.document import Table
+
+    peaks = {"peak_amplitude_m": 2e-4, "peak_amplitude_speed_rad_per_s": 300.0,
+             "peak_transmitted_force_N": 150.0, "peak_force_speed_rad_per_s": 320.0}
+    summary = {"coil": {
+        "drive": {"resistance_ohm": 3.84, "inductance_at_0A_H": 1.57,
+                  "time_constant_at_0A_s": 0.41, "max_voltage_V": 24.0,
+                  "fluid_response_time_s": 0.0},
+        "controlled_switch": {"switched_share": 0.95, "rise_delay_s": 0.0554,
+                              "rise_actual_speed_rad_per_s": 198.0, "fall_delay_s": 0.0091,
+                              "peak_voltage_V": 24.0},
+        "controlled_peaks": {"ideal": peaks, "rl": {**peaks, "peak_amplitude_m": 3e-4}}}}
+    blocks = coil_blocks(summary)
+    assert "55.4 ms after the command" in blocks[1].text
+    table = [b for b in blocks if isinstance(b, Table)][0]
+    assert table.rows[0][1:] == ("200", "300", "1.5000")
+    assert coil_blocks({}) == []

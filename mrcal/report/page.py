@@ -17,6 +17,7 @@ import numpy as np
 from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
 from mrcal.report import findings as findings_module
+from mrcal.report.coil_section import coil_blocks
 from mrcal.report.document import (Contents, Details, Figure, Finding, Heading, Links, Paragraph,
                                    Table, to_html, to_markdown)
 
@@ -411,7 +412,8 @@ def _peak_blocks(out):
         return []
     return [Paragraph("Peaks of each case. The force into the foundation is given at both "
                       "supports (B1 and B2, magnitude of the y–z force); the force figures "
-                      "show B2."), peak_table(out / "simulate", summary)]
+                      "show B2."), peak_table(out / "simulate", summary),
+            *coil_blocks(summary)]
 
 
 def support_peak(columns, support):
