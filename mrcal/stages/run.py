@@ -69,7 +69,8 @@ STAGES = (
               calibration=_calibration_file(out), echo=False)),
     Stage("campbell", ("rotor", "speed", "outputs"), options=lambda run, out: None),
     Stage("simulate",
-          ("damper", "fluid", "rotor", "speed", "current", "integrator", "outputs"),
+          ("damper", "fluid", "rotor", "speed", "current", "integrator", "outputs", "coil",
+           "amplifier"),
           ("calibrate", "campbell"),
           options=lambda run, out: simulate.SimulateCommand(
               simulate.SimulateOptions(quick=run.quick), _calibration_file(out))),
