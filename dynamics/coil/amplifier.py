@@ -67,4 +67,6 @@ class PIAmplifier:
         """Unsaturated and saturated controller output (V) for ``error`` (A) and ``integral``
         (V)."""
         u = self.proportional_gain * error + integral
+        if np.ndim(u) == 0:  # the chain's right-hand side: plain floats are 10 times faster
+            return u, min(max(float(u), -self.max_voltage), self.max_voltage)
         return u, np.clip(u, -self.max_voltage, self.max_voltage)

@@ -63,6 +63,7 @@ class TabulatedFluxLinkage:
     currents: tuple
     fluxes: tuple
     _spline: object = dataclasses.field(init=False, repr=False, compare=False, default=None)
+    _top_slope: float = dataclasses.field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         i = np.asarray(self.currents, dtype=float)
@@ -81,18 +82,20 @@ class TabulatedFluxLinkage:
         spline = PchipInterpolator(np.concatenate((-i[:0:-1], i)),
                                    np.concatenate((-psi[:0:-1], psi)), extrapolate=False)
         object.__setattr__(self, "_spline", spline)
-
-    def _split(self, current):
-        i = np.asarray(current, dtype=float)
-        top = self.currents[-1]
-        return i, np.clip(i, -top, top), float(self._spline(top, 1))
+        object.__setattr__(self, "_top_slope", float(spline(i[-1], 1)))
 
     def flux(self, current):
         """Flux linkage per turn at ``current`` (A), Wb."""
-        i, inside, slope = self._split(current)
-        return self._spline(inside) + slope * (i - inside)
+        i = np.asarray(current, dtype=float)
+        inside = np.clip(i, -self.currents[-1], self.currents[-1])
+        return self._spline(inside) + self._top_slope * (i - inside)
 
     def differential(self, current):
         """dPsi/dI at ``current`` (A), H per turn (the last row's slope beyond the table)."""
-        i, inside, slope = self._split(current)
-        return np.where(np.abs(i) >= self.currents[-1], slope, self._spline(inside, 1))
+        if np.ndim(current) == 0:  # the chain's right-hand side: one scalar per call
+            current = float(current)
+            return self._top_slope if abs(current) >= self.currents[-1] else float(
+                self._spline(current, 1))
+        i = np.asarray(current, dtype=float)
+        inside = np.clip(i, -self.currents[-1], self.currents[-1])
+        return np.where(np.abs(i) >= self.currents[-1], self._top_slope, self._spline(inside, 1))
