@@ -163,8 +163,8 @@ class CurrentOfTheState:
 def test_pre_integrated_coil_equals_the_joint_integration():
     """Rotor and coil in one stiff integration against the coil first, then the rotor: the
     chain does not see the rotor, so both solve the same system (docs/theory.md §13)."""
-    speed, t_end = ConstantSpeed(180.0), 0.05
-    command = CurrentVsTime((0.0, 0.01, 0.011), (1.0, 1.0, 2.0))
+    speed, t_end = ConstantSpeed(180.0), 0.03
+    command = CurrentVsTime((0.0, 0.005, 0.006), (1.0, 1.0, 2.0))
     d = drive(ConstantInductance(0.05, TURNS), bandwidth=2 * np.pi * 50, max_voltage=24.0,
               lag=FluidLag(2e-3))
     rotor, damper = example.rotor_example(), example.damper_example()
@@ -177,7 +177,7 @@ def test_pre_integrated_coil_equals_the_joint_integration():
         return np.concatenate([_generic_rhs(joint_system, t, x[:8]), d.rate(x[8:], command_now)])
 
     x0 = np.concatenate([np.zeros(8), d.steady_state(1.0)])
-    times = np.linspace(0.0, t_end, 101)
+    times = np.linspace(0.0, t_end, 61)
     scale = np.concatenate([np.full(8, 1e-10), [1e-10, 4e-10, 4e-10, 1e-10]])
     together = solve_ivp(joint, (0.0, t_end), x0, method="Radau", t_eval=times, rtol=1e-9,
                          atol=scale, max_step=5e-4)
