@@ -253,8 +253,9 @@ def _run(study, setup, summary, cases, name, current):
 
 
 def _coil_summary(study, setup, summary, cases, coil):
-    """summary.json's "coil": the drive, each case's switch delays and, for the paper's cases,
-    the controlled peaks with the ideal current beside the R-L ones (one more run-up)."""
+    """summary.json's "coil": the drive, the controlled case's switch delays and, for the
+    paper's three cases, the controlled peaks with the ideal current beside the R-L ones (one
+    more run-up; the optimiser's controlled-only runs skip it)."""
     c = study.si("current")
     out = {"drive": drive_summary(setup.drive)}
     if "controlled" in coil:
