@@ -85,9 +85,8 @@ def build_amplifier(study, coil):
     try:
         return PIAmplifier.designed(coil, a["bandwidth"], a["max_voltage"], output,
                                     current=study.si("current")["low"])
-    except ValueError as error:
-        field = {"output_bandwidth": "output_bandwidth", "max_voltage": "max_voltage"}.get(
-            getattr(error, "field", None), "bandwidth")
+    except ValueError as error:  # the gains follow from the bandwidth
+        field = error.field if error.field in SECTIONS["amplifier"] else "bandwidth"
         raise ConfigError(f"{study.key('amplifier', field)}: {error.message}") from error
 
 
@@ -141,7 +140,7 @@ SECTIONS = {
     "amplifier": {
         "bandwidth": Param(20.0, "Hz", "closed-loop bandwidth of the PI current loop (gains "
                            "Kp = w L, Ki = w R cancel the coil's pole); 20 Hz: a 1 A step is "
-                           "voltage-limited anyway with a 1.6 H coil"),
+                           "voltage-limited anyway with a 1.6 H coil", check="positive"),
         "max_voltage": Param(24.0, "V", "supply voltage limit ±V_max of the amplifier: a "
                              "common industrial 24 V supply; R I at the maximum current must "
                              "stay below it", check="positive"),
