@@ -67,7 +67,12 @@ def _wire_resistance(study):
     return wire.resistance
 
 
-RESISTANCE_MODELS = {"wire": _wire_resistance, "given": lambda study: study.si("coil")["resistance"]}
+def _given_resistance(study):
+    return study.si("coil")["resistance"]
+
+
+# coil.resistance_model -> builder(study) of R, ohm
+RESISTANCE_MODELS = {"wire": _wire_resistance, "given": _given_resistance}
 
 
 def build_coil(study, law):
@@ -160,8 +165,8 @@ def validate(study):
         return
     c = study.si("current")
     largest = max(c["high"], *c["control_currents"], *c["table_currents"])
-    needed = drive.coil.resistance * largest
-    if needed > drive.amplifier.max_voltage:
-        raise ConfigError(f"{study.key('amplifier', 'max_voltage')}: {drive.amplifier.max_voltage:g}"
-                          f" V cannot hold {largest:g} A in the {drive.coil.resistance:.3g} ohm "
-                          f"coil (needs R I = {needed:.3g} V)")
+    needed, supply = drive.coil.resistance * largest, drive.amplifier.max_voltage
+    if needed > supply:
+        raise ConfigError(f"{study.key('amplifier', 'max_voltage')}: {supply:g} V cannot hold "
+                          f"{largest:g} A in the {drive.coil.resistance:.3g} ohm coil (needs "
+                          f"R I = {needed:.3g} V)")
