@@ -243,3 +243,37 @@ def test_report_block_states_the_delay_and_the_peaks_side_by_side():
     table = [b for b in blocks if isinstance(b, Table)][0]
     assert table.rows[0][1:] == ("200", "300", "1.5000")
     assert coil_blocks({}) == []
+
+
+def test_output_stage_makes_the_loop_second_order():
+    """With the output stage w_a the open loop is w_c/s * w_a/(s + w_a): the closed loop
+    w_c w_a / (s^2 + w_a s + w_c w_a), whose step response scipy.signal computes apart."""
+    from scipy import signal
+
+    w, wa, inductance, step = 2 * np.pi * 20, 2 * np.pi * 100, 0.5, 0.1
+    coil = Coil(TURNS, R, ConstantInductance(inductance, TURNS))
+    d = CoilDrive(coil, PIAmplifier.designed(coil, w, 100.0, output_bandwidth=wa))
+    command = CurrentVsTime((0.0, 0.01, 0.01 + 1e-7), (1.0, 1.0, 1.0 + step))
+    response = d.response(command, STILL, 0.15, command_breaks(command, STILL, 0.15))
+    t = np.linspace(0.0, 0.14, 400)
+    _, reference = signal.step(signal.lti([w * wa], [1.0, wa, w * wa]), T=t)
+    # 1e-6 A on the 0.1 A step: the 0.1 us command ramp and scipy's matrix exponential
+    assert np.abs(response(t + 0.01 + 5e-8, 0.0 * t) - (1.0 + step * reference)).max() < 1e-6
+
+
+def test_the_default_rl_coil_is_the_laws_magnetic_circuit_and_its_copper():
+    from mrcal.config.schema.coil import build_drive, mean_turn_length
+    from mrcal.config.schema.dynamics import build_law
+    from mrcal.config.study import Study
+
+    study = Study.default().with_values({"current.dynamics": "rl"})
+    coil = build_drive(study, build_law(study)).coil
+    d, g = study.si("damper"), study.si("geometry")
+    x1, x2 = d["X1"], d["X2"]
+    # linear law: L = N 2 pi R L / (X1 + X2 c), the same at every current (PCHIP of a line)
+    expected = g["turns"] * 2 * np.pi * d["radius"] * d["length"] / (x1 + x2 * d["clearance"])
+    assert coil.inductance(np.array([0.0, 0.7, 2.0])) == pytest.approx(expected, rel=1e-12)
+    wire = g["wire_diameter"]
+    assert coil.resistance == pytest.approx(
+        g["turns"] * mean_turn_length(g) / 58e6 / (np.pi * wire ** 2 / 4), rel=1e-12)
+    assert build_drive(Study.default(), build_law(study)) is None  # 'ideal'
