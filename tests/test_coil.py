@@ -116,8 +116,8 @@ def test_fluid_lag_is_first_order_behind_the_coil():
               lag=FluidLag(tau))
     command = CurrentVsTime((0.0, 0.01, 0.01 + 1e-7), (1.0, 1.0, 2.0))
     response = d.response(command, STILL, 0.05, command_breaks(command, STILL, 0.05))
-    # the coil follows within 1/w = 32 us, so the fluid's current at 1 tau is 1 - 1/e of the
-    # step to ~w tau ... (32 us / 2 ms = 1.6 %)
+    # the coil follows within 1/w = 32 us, so one tau after the step the fluid's current has
+    # gone 1 - 1/e of the way, give or take the coil's lag over tau (32 us / 2 ms = 1.6 %)
     share = float(response(0.01 + tau, 0.0)) - 1.0
     assert share == pytest.approx(1.0 - np.exp(-1.0), abs=0.02)
 
