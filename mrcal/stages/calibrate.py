@@ -23,6 +23,7 @@ from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from mrcal.config.schema.magnetics import materials_of, section_of, spacing_of, sweep_of
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
 
@@ -48,8 +49,8 @@ class CalibrateOptions:
     quick: bool = False
 
 
-@dataclasses.dataclass(frozen=True)
-class Calibration:
+@dataclasses.dataclass(frozen=True, repr=False)
+class Calibration(Displayed):
     """A finished calibration: the B(h, I) table, both fits and the solved positions.
 
     Attributes
@@ -128,6 +129,30 @@ class Calibration:
         """``{file name: matplotlib Figure}``: the paper's figures 5-9."""
         from mrcal.report.calibration_figures import calibration_figures
         return calibration_figures(self)
+
+    def plot(self):
+        """The mean film induction against film thickness with the fit (paper fig. 9), a
+        matplotlib Figure; with saturating materials both fits and the linear range."""
+        from mrcal.report.calibration_figures import figure_fit, figure_fit_both
+        return inline(figure_fit(self.table, self.fit) if self.is_linear
+                      else figure_fit_both(self))
+
+    def _headline(self):
+        model = "linear" if self.is_linear else "saturating"
+        return (f"X1={self.X1:.4g} A/T, X2={self.X2:.4g} A/(T m), {model} materials, "
+                f"{len(set(self.table['film_thickness_m']))} films x "
+                f"{len(set(self.table['current_A']))} currents, {self.time_s:.1f} s")
+
+    def _summary_rows(self):
+        rows = [("X1 (fit)", self.X1, "A/T"), ("X2 (fit)", self.X2, "A/(T m)"),
+                ("X1 (paper)", PAPER_X1, "A/T"), ("X2 (paper)", PAPER_X2, "A/(T m)"),
+                ("film thicknesses", len(set(self.table["film_thickness_m"])), ""),
+                ("currents", len(set(self.table["current_A"])), ""),
+                ("wall time", self.time_s, "s")]
+        if not self.is_linear:
+            rows.append(("largest |B| in the steel", float(max(self.table["B_peak_steel_T"])),
+                         "T"))
+        return rows
 
     def save(self, folder, argv=("calibrate",)):
         """Write every file of ``mrcal calibrate`` into ``folder`` (made if missing)."""

@@ -16,6 +16,7 @@ from dynamics.rotor.campbell import locked_campbell
 from dynamics.rotor.rigid import RigidRotor
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
 
@@ -28,8 +29,8 @@ LOCKED_MEANS = ("films that do not move: the cage springs carry no dynamic load 
                 "rests on its rolling bearings (rotor.bearing_stiffness_N_per_m)")
 
 
-@dataclasses.dataclass(frozen=True)
-class CampbellResult:
+@dataclasses.dataclass(frozen=True, repr=False)
+class CampbellResult(Displayed):
     """Campbell diagrams of the rigid rotor on its cage springs and with locked dampers.
 
     Attributes
@@ -69,7 +70,20 @@ class CampbellResult:
     def figure(self):
         """The Campbell diagram (paper fig. 12) as a matplotlib Figure."""
         from mrcal.config.schema.dynamics import run_speed_range
-        return _figure(self.free, run_speed_range(self.study))
+        return inline(_figure(self.free, run_speed_range(self.study)))
+
+    def plot(self):
+        """The Campbell diagram (paper fig. 12), a matplotlib Figure (same as :meth:`figure`)."""
+        return self.figure()
+
+    def _headline(self):
+        return "critical speeds: " + ", ".join(
+            f"{key.replace('_rad_per_s', '')} {' '.join(f'{w:.1f}' for w in values)}"
+            for key, values in self.critical_speeds.items() if values) + " rad/s"
+
+    def _summary_rows(self):
+        return [(key.replace("_rad_per_s", "").replace("_", " ") + " critical speed", w, "rad/s")
+                for key, values in self.critical_speeds.items() for w in values]
 
     def save(self, folder, argv=("campbell",)):
         """Write campbell.csv, campbell_locked.csv, critical_speeds.json, campbell.png."""

@@ -10,11 +10,14 @@ import json
 import logging
 from pathlib import Path
 
+import numpy as np
+
 from mrcal.errors import ConfigError
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING
 from mrcal.calibration.record import load_calibration
 from mrcal.io.output import write_json, write_text
 from mrcal.io.folder import result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
 
@@ -127,8 +130,8 @@ class CompareOptions:
     echo: bool = True
 
 
-@dataclasses.dataclass(frozen=True)
-class Comparison:
+@dataclasses.dataclass(frozen=True, repr=False)
+class Comparison(Displayed):
     """The fitted law against the paper's constants.
 
     Attributes
@@ -161,6 +164,20 @@ class Comparison:
                 "X2_relative_difference": relative(self.record["X2"], PAPER_X2),
                 "within_target": self.within_target}
 
+    def plot(self):
+        """The fitted and the paper's law B = I / (X1 + X2 h) at 1 A over the calibrated films,
+        a matplotlib Figure."""
+        return inline(figure_laws(self.record))
+
+    def _headline(self):
+        s = self.summary()
+        return (f"X1 {s['X1_relative_difference']:+.1%}, X2 {s['X2_relative_difference']:+.1%} "
+                f"from the paper, within target: {s['within_target']}")
+
+    def _summary_rows(self):
+        return [(f"{q} fitted / paper ({r:+.2%})", f"{v:.4g} / {p:.4g}", u)
+                for q, u, v, p, r in self.rows]
+
     def save(self, folder, study=None, argv=("compare",)):
         """Write compare.md and compare.json (and, given ``study``, its provenance)."""
         with result_folder(folder) as folder:
@@ -171,6 +188,25 @@ class Comparison:
                 "calibration": self.source, "x2_reading": X2_READING, "target_relative": TARGET,
                 "rows": [{"quantity": q, "unit": u, "fitted": v, "paper": p,
                           "relative_difference": r} for q, u, v, p, r in self.rows]})
+
+
+def figure_laws(record, current=1.0):
+    """B(h) of the fitted law of ``record`` and of the paper's at ``current`` (A)."""
+    from matplotlib.figure import Figure
+
+    h = np.linspace(*record["sweep"]["film_thickness_range_m"], 100)
+    fig = Figure(figsize=(6.4, 4.0))
+    ax = fig.subplots()
+    for label, x1, x2, style in (("fitted", record["X1"], record["X2"], "-"),
+                                 ("paper", PAPER_X1, PAPER_X2, "--")):
+        ax.plot(h * 1e3, current / (x1 + x2 * h), style,
+                label=f"{label}: X1 = {x1:.4g} A/T, X2 = {x2:.4g} A/(T m)")
+    ax.set_xlabel("film thickness h [mm]")
+    ax.set_ylabel(f"B at {current:g} A [T]")
+    ax.set_title("B = I / (X1 + X2 h): fitted against the paper")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return fig
 
 
 def compare(calibration):

@@ -15,6 +15,7 @@ from geometry.export import write_mesh
 from geometry.regions import FILM_BOTTOM, FILM_TOP, NAMES
 from mrcal.io.output import save_figure, write_json
 from mrcal.io.folder import record_written, result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.config.schema.magnetics import section_of, spacing_of
 from mrcal.stages import COMMANDS
@@ -89,8 +90,8 @@ class MeshOptions:
     quick: bool = False
 
 
-@dataclasses.dataclass(frozen=True)
-class MeshResult:
+@dataclasses.dataclass(frozen=True, repr=False)
+class MeshResult(Displayed):
     """The tagged mesh of one cross-section and its summary (sizes, film layers, tags)."""
 
     study: object
@@ -102,6 +103,22 @@ class MeshResult:
         """``{file name: Figure}``: the tagged section (paper fig. 4) and a film zoom."""
         return {"mesh.png": figure_mesh(self.mesh, self.section),
                 "mesh_film_zoom.png": figure_mesh(self.mesh, self.section, zoom=True)}
+
+    def plot(self):
+        """The tagged cross-section (paper fig. 4), a matplotlib Figure."""
+        return inline(figure_mesh(self.mesh, self.section))
+
+    def _headline(self):
+        s = self.summary
+        return (f"{s['elements']} elements, {s['nodes']} nodes, {s['dofs_P2']} P2 unknowns, "
+                f"eccentricity {s['eccentricity_m'] * 1e3:.3g} mm")
+
+    def _summary_rows(self):
+        s = self.summary
+        return [("elements", s["elements"], ""), ("nodes", s["nodes"], ""),
+                ("P2 unknowns", s["dofs_P2"], ""), ("eccentricity", s["eccentricity_m"], "m"),
+                ("film layers (top, bottom)",
+                 f"{s['film_layers']['top']}, {s['film_layers']['bottom']}", "")]
 
     def save(self, folder, argv=("mesh",)):
         """Write mesh.vtu, mesh.msh, mesh.json, the figures and the provenance."""

@@ -184,20 +184,8 @@ def _cell(value):
 
 
 def _history_figure(result, objective):
-    import numpy as np
-    from matplotlib.figure import Figure
-
-    values = np.array([h["objective"] for h in result.history])
-    fig = Figure(figsize=(6.4, 4.0))
-    ax = fig.subplots()
-    feasible = values < 1e3
-    ax.plot(np.flatnonzero(feasible), values[feasible], ".", color="0.6", label="evaluations")
-    ax.plot(np.minimum.accumulate(values), "-", color="C3", label="best so far")
-    ax.set_xlabel("evaluation")
-    ax.set_ylabel("peak orbit / reference + force penalty")
-    ax.set_title(f"differential evolution, force cap {objective.force_cap_N:.1f} N")
-    ax.grid(alpha=0.3)
-    ax.legend()
+    fig = result.plot()
+    fig.axes[0].set_title(f"differential evolution, force cap {objective.force_cap_N:.1f} N")
     return fig
 
 

@@ -28,6 +28,7 @@ from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_cases, build_la
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
 
@@ -51,8 +52,8 @@ class SimulateOptions:
     quick: bool = False
 
 
-@dataclasses.dataclass(frozen=True)
-class RunUpCase:
+@dataclasses.dataclass(frozen=True, repr=False)
+class RunUpCase(Displayed):
     """One run-up: its output columns (SI, units in the names) and its summary.
 
     Attributes
@@ -83,9 +84,21 @@ class RunUpCase:
             raise KeyError(f"{name}: no such column; columns are {', '.join(self.columns)}") \
                 from None
 
+    def plot(self):
+        """Orbit radius and transmitted force of this case against speed, a Figure."""
+        from mrcal.report.runup_figures import figure_overlay
+        return inline(figure_overlay({self.name: self.columns},
+                                     {"forward_rad_per_s": [], "backward_rad_per_s": []}))
 
-@dataclasses.dataclass(frozen=True)
-class RunUps(Mapping):
+    def _headline(self):
+        return f"{self.name!r}, " + _peaks(self.summary)
+
+    def _summary_rows(self):
+        return _peak_rows(self.name, self.summary)
+
+
+@dataclasses.dataclass(frozen=True, repr=False)
+class RunUps(Displayed, Mapping):
     """The run-ups of a study, by case name, with the summary of all of them.
 
     ``runs["1A"]`` is a :class:`RunUpCase`; ``runs.summary`` is the content of summary.json.
@@ -117,7 +130,18 @@ class RunUps(Mapping):
     def plot_overlay(self):
         """Orbit radius and transmitted force of every case against speed, as a Figure."""
         from mrcal.report.runup_figures import figure_overlay
-        return figure_overlay(self.columns, self.summary["critical_speeds"])
+        return inline(figure_overlay(self.columns, self.summary["critical_speeds"]))
+
+    def plot(self):
+        """Orbit radius and transmitted force of every case against speed, a Figure (same as
+        :meth:`plot_overlay`)."""
+        return self.plot_overlay()
+
+    def _headline(self):
+        return "; ".join(f"{name}: {_peaks(case.summary)}" for name, case in self.items())
+
+    def _summary_rows(self):
+        return [row for name, case in self.items() for row in _peak_rows(name, case.summary)]
 
     def save(self, folder, argv=("simulate",)):
         """Write every file of ``mrcal simulate`` into ``folder`` (made if missing)."""
@@ -132,6 +156,21 @@ class RunUps(Mapping):
             if outputs_section["figures"] and self.cases and complete:
                 for name, fig in self.figures().items():
                     save_figure(fig, folder / name, dpi=int(outputs_section["dpi"]))
+
+
+def _peaks(summary):
+    if "peak_amplitude_m" not in summary:
+        return "no samples"
+    return (f"peak orbit {summary['peak_amplitude_m'] * 1e6:.1f} µm at "
+            f"{summary['peak_amplitude_speed_rad_per_s']:.1f} rad/s, peak force "
+            f"{summary['peak_transmitted_force_N']:.1f} N")
+
+
+def _peak_rows(name, summary):
+    return [(f"{name}: peak orbit radius", summary.get("peak_amplitude_m", float("nan")) * 1e6,
+             "µm"),
+            (f"{name}: at speed", summary.get("peak_amplitude_speed_rad_per_s"), "rad/s"),
+            (f"{name}: peak transmitted force", summary.get("peak_transmitted_force_N"), "N")]
 
 
 class RunStopped(RuntimeError):

@@ -11,12 +11,17 @@ goes through the same path (the tests pass an analytic one).
 """
 
 import dataclasses
+import logging
 import math
 import time
 
 import numpy as np
 
 from mrcal.errors import ConfigError
+from mrcal.io import progress
+from mrcal.io.notebook import Displayed, inline
+
+log = logging.getLogger("mrcal")
 
 # An infeasible schedule (window shorter than its ramps, low not below high) costs more than
 # any feasible one: feasible values are about 1 (amplitude over the reference's) plus penalty
@@ -298,9 +303,11 @@ class RecordingMap:
     """The ``workers=`` of differential evolution: each generation mapped on the executor,
     every candidate and its record appended to ``history``."""
 
-    def __init__(self, executor, names, history):
+    def __init__(self, executor, names, history, generations=None):
         self.executor, self.names, self.history = executor, names, history
         self.generation = 0
+        self.bar = progress.bar(generations, desc="optimize", unit="generations",
+                                number_format="d")
 
     def __call__(self, func, candidates):
         candidates = [np.asarray(x, dtype=float) for x in candidates]
@@ -310,11 +317,16 @@ class RecordingMap:
                                  **dict(zip(self.names, map(float, x))),
                                  "objective": float(value), **getattr(value, "record", {})})
         self.generation += 1
+        best = min(h["objective"] for h in self.history)
+        self.bar.update(1)
+        self.bar.set_postfix_str(f"best {best:.4g}")
+        log.info("generation %d: %d candidates, best objective so far %.4g", self.generation - 1,
+                 len(candidates), best)
         return [float(v) for v in values]
 
 
-@dataclasses.dataclass(frozen=True)
-class OptimizationResult:
+@dataclasses.dataclass(frozen=True, repr=False)
+class OptimizationResult(Displayed):
     """The best candidate, its value and record, and every evaluation.
 
     Attributes
@@ -328,6 +340,8 @@ class OptimizationResult:
         One entry per evaluation: generation, variables, objective and its record.
     message : str
         scipy's termination message.
+    converged : bool
+        False when differential evolution stopped at ``maxiter`` before its tolerance.
     """
 
     x: np.ndarray
@@ -336,11 +350,38 @@ class OptimizationResult:
     record: dict
     history: list
     message: str
+    converged: bool = True
 
     @property
     def best(self):
         """``{variable: value}`` of the best candidate."""
         return dict(zip(self.names, map(float, self.x)))
+
+    def plot(self):
+        """Every evaluation's objective and the best so far, a matplotlib Figure."""
+        from matplotlib.figure import Figure
+
+        values = np.array([h["objective"] for h in self.history])
+        fig = Figure(figsize=(6.4, 4.0))
+        ax = fig.subplots()
+        feasible = values < 1e3
+        ax.plot(np.flatnonzero(feasible), values[feasible], ".", color="0.6", label="evaluations")
+        ax.plot(np.minimum.accumulate(values), "-", color="C3", label="best so far")
+        ax.set_xlabel("evaluation")
+        ax.set_ylabel("peak orbit / reference + force penalty")
+        ax.set_title("differential evolution")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        return inline(fig)
+
+    def _headline(self):
+        state = "converged" if self.converged else "not converged"
+        return (f"best {self.value:.4g} after {len(self.history)} evaluations ({state}): "
+                + ", ".join(f"{k}={v:.4g}" for k, v in self.best.items()))
+
+    def _summary_rows(self):
+        return [("objective", self.value, ""), ("evaluations", len(self.history), ""),
+                ("converged", self.converged, ""), *((k, v, "SI") for k, v in self.best.items())]
 
 
 def optimize(objective, executor, options=OptimizeOptions(), x0=None):
@@ -365,12 +406,20 @@ def optimize(objective, executor, options=OptimizeOptions(), x0=None):
     from scipy.optimize import differential_evolution
 
     history = []
-    mapper = RecordingMap(executor, tuple(objective.names), history)
-    with executor:
-        result = differential_evolution(
-            objective, objective.bounds, workers=mapper, updating="deferred",
-            popsize=options.popsize, maxiter=options.maxiter, seed=options.seed,
-            tol=options.tol, polish=False, init="latinhypercube", x0=x0)
+    # the initial population and at most maxiter generations after it
+    mapper = RecordingMap(executor, tuple(objective.names), history, options.maxiter + 1)
+    try:
+        with executor:
+            result = differential_evolution(
+                objective, objective.bounds, workers=mapper, updating="deferred",
+                popsize=options.popsize, maxiter=options.maxiter, seed=options.seed,
+                tol=options.tol, polish=False, init="latinhypercube", x0=x0)
+    finally:
+        mapper.bar.close()
     best = min(history, key=lambda h: h["objective"])
+    if not result.success:
+        log.warning("optimize: stopped after %d generations without converging (%s); the best "
+                    "schedule so far is kept: raise --maxiter to go on", mapper.generation - 1,
+                    result.message)
     return OptimizationResult(np.asarray(result.x), float(result.fun), tuple(objective.names),
-                              best, history, str(result.message))
+                              best, history, str(result.message), bool(result.success))

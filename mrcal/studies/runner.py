@@ -14,11 +14,12 @@ import time
 from pathlib import Path
 
 from mrcal.io import progress
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.folder import MANIFEST, clear_folder, record_written, result_folder, verify
 from mrcal.io.output import save_figure
 from mrcal.io.provenance import write_run_info
 from mrcal.stages.run import finished_stage
-from mrcal.studies.figures import study_figures
+from mrcal.studies.figures import figure_pareto, study_figures
 from mrcal.studies.page import write_page
 from mrcal.studies.spec import CalibrationFile, ConfiguredLaw
 from mrcal.studies.table import primary_role, write_table
@@ -47,8 +48,8 @@ class StudyOptions:
     argv: tuple = ("study",)
 
 
-@dataclasses.dataclass(frozen=True)
-class StudyResult:
+@dataclasses.dataclass(frozen=True, repr=False)
+class StudyResult(Displayed):
     """What a study wrote: its rows (one per point), shared calibrations and the page."""
 
     folder: Path
@@ -60,6 +61,19 @@ class StudyResult:
     def failed(self):
         """The rows of the points that failed."""
         return [r for r in self.rows if r["status"] != "done"]
+
+    def plot(self):
+        """Peak orbit against peak transmitted force of the page's case, one dot per finished
+        point, the Pareto front marked: a matplotlib Figure."""
+        return inline(figure_pareto(self.rows, primary_role(self.rows)))
+
+    def _headline(self):
+        return (f"{len(self.rows)} points, {len(self.failed)} failed, case "
+                f"{primary_role(self.rows)}, page {self.page}")
+
+    def _summary_rows(self):
+        return [("points", len(self.rows), ""), ("failed", len(self.failed), ""),
+                ("case shown", primary_role(self.rows), ""), ("folder", str(self.folder), "")]
 
 
 def _file_hash(path):
@@ -110,14 +124,13 @@ def _compute_upstream(executor, tasks, spec):
 
 
 class _Bar:
-    """A progress bar over points: done, failed, remaining (a terminal only, never -q)."""
+    """A progress bar over points: done, failed, remaining (mrcal.io.progress decides where)."""
 
     def __init__(self, total, reused):
         self.total, self.done, self.failed = total, reused, 0
         self._bar = None
         if progress.enabled():
-            from tqdm import tqdm
-            self._bar = tqdm(total=total, initial=reused, desc="study", unit="point",
+            self._bar = progress.tqdm_class()(total=total, initial=reused, desc="study", unit="point",
                              dynamic_ncols=True)
             self._show()
 
