@@ -48,3 +48,16 @@ def test_a_cache_without_a_stamp_is_not_trusted(tmp_path):
     cache = _tree(tmp_path)
     files = _cached(cache, ("kernel",))
     assert compiled_cache.refresh(tmp_path, MODULES) == len(files)
+
+
+def test_a_cold_cache_is_announced_once_and_a_warm_one_never(tmp_path, monkeypatch, caplog):
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(compiled_cache, "_announced", False)
+    cache = _tree(tmp_path)
+    caplog.set_level("INFO", logger="dynamics")
+    assert compiled_cache.announce_compile(tmp_path)            # nothing cached: compiles
+    assert not compiled_cache.announce_compile(tmp_path)        # once per process
+    assert [r.message for r in caplog.records] == [compiled_cache.COMPILE_NOTICE]
+    monkeypatch.setattr(compiled_cache, "_announced", False)
+    _cached(cache, ("kernel",))
+    assert not compiled_cache.announce_compile(tmp_path)        # machine code there: loads

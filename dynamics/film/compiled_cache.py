@@ -10,11 +10,18 @@ elsewhere (``NUMBA_CACHE_DIR``, a read-only install) are not checked.
 """
 
 import hashlib
+import logging
+import os
 from pathlib import Path
 
 HERE = Path(__file__).parent
 COMPILED_MODULES = ("bingham", "quadrature", "kernel")   # every module with cache=True jits
 STAMP = "compiled_sources.sha256"
+COMPILE_NOTICE = ("compiling the damper kernel with numba (once, about 20 s; cached for the "
+                  "next runs)")
+
+log = logging.getLogger("dynamics")
+_announced = False
 
 
 def sources_digest(folder=HERE, modules=COMPILED_MODULES):
@@ -49,3 +56,23 @@ def refresh(folder=HERE, modules=COMPILED_MODULES):
     except OSError:
         pass                                  # not writable: numba caches elsewhere, or not at all
     return removed
+
+
+def is_cold(folder=HERE):
+    """True when the kernel has no machine code in its cache: its first call compiles. False
+    when numba caches elsewhere (``NUMBA_CACHE_DIR``): nothing is known there."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return False
+    return not any((folder / "__pycache__").glob("kernel.*.nbi"))
+
+
+def announce_compile(folder=HERE):
+    """Log :data:`COMPILE_NOTICE` (logger ``dynamics``, INFO; the command line prints it) once
+    per process, when the kernel is about to be compiled rather than loaded; returns whether
+    it did."""
+    global _announced
+    if _announced or not is_cold(folder):
+        return False
+    _announced = True
+    log.info(COMPILE_NOTICE)
+    return True

@@ -65,7 +65,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dynamics.film import kernel, quadrature
+from dynamics.film import compiled_cache, kernel, quadrature
 from dynamics.errors import DynamicsError, FilmContactError
 from dynamics.film.law import InductionLaw, PaperLaw
 from dynamics.film.rheology import BilinearBingham, Bingham, compiled_nu
@@ -167,6 +167,8 @@ class ShortMRDamper:
         if self._onset_rule:      # its roots are refined: fewer samples away from contact
             samples[False] = self._samples(quadrature.ONSET_SAMPLES, layer)
         object.__setattr__(self, "_rules", (rule, samples, self._compiled_parameters()))
+        if self._rules[2] is not None:
+            compiled_cache.announce_compile()   # the first force call compiles: say so
 
     def _compiled_parameters(self):
         """The kernel's parameter vector (``kernel.MR_*``), or None without a compiled kernel."""
