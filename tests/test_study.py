@@ -272,6 +272,21 @@ def test_the_optimiser_finds_a_known_constrained_optimum_through_the_executor():
     assert result.record["status"] == "done"  # records come back from the workers
     assert len(result.history) > 30 and {"x", "y", "objective", "generation"} <= \
         set(result.history[0])
+    assert result.converged
+
+
+def test_the_optimiser_reports_each_generation_and_a_stop_without_convergence(caplog):
+    # three generations cannot reach tol 1e-10: the stop is said, the best so far kept
+    caplog.set_level("INFO", logger="mrcal")
+    result = optimize(CappedBowl(), LocalExecutor(1),
+                      OptimizeOptions(popsize=5, maxiter=3, seed=1, tol=1e-10))
+    lines = [r.getMessage() for r in caplog.records]
+    generations = [line for line in lines if line.startswith("generation ")]
+    assert len(generations) == 1 + max(h["generation"] for h in result.history)
+    best = min(h["objective"] for h in result.history)
+    assert generations[-1].endswith(f"best objective so far {best:.4g}")
+    assert not result.converged and "not converged" in repr(result)
+    assert any("without converging" in line and "--maxiter" in line for line in lines)
 
 
 @pytest.mark.slow

@@ -61,3 +61,27 @@ def test_chains_are_contiguous_and_the_eccentric_one_is_shorter():
     assert [c.size for c in chains] == [6, 4]
     assert np.array_equal(np.concatenate(chains), e)
     assert [c.size for c in balanced_chains(e[:4], 2)] == [2, 2]
+
+
+def test_the_parallel_sweep_bar_moves_at_every_solved_position(monkeypatch):
+    # the bar counts positions solved in the worker processes (it sat at 0 of 2 chains until
+    # the end before); linear materials keep it fast, the path is that of saturating ones
+    from mrcal.calibration import sweep as sweep_module
+
+    class Recorder:
+        def __init__(self, total, **kwargs):
+            self.total, self.n, self.closed = total, 0, False
+            recorded.append(self)
+
+        def update(self, n=1):
+            self.n += n
+
+        def close(self):
+            self.closed = True
+
+    recorded = []
+    monkeypatch.setattr(sweep_module, "bar", Recorder)
+    results = run_sweep(section_example(), Materials(), COARSE, SWEEP, workers=2)
+    [shown] = recorded
+    assert shown.total == len(results) == len(SWEEP.eccentricities())
+    assert shown.n == shown.total and shown.closed

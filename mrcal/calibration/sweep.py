@@ -8,6 +8,7 @@ mesh topology (geometry.mesher), so the system pattern and ordering are computed
 """
 
 import multiprocessing
+import queue
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -21,7 +22,7 @@ from fem.linear_solver import factorized_solve
 from geometry import GeometryError, mesh_section
 from geometry.errors import mm
 from geometry.regions import FILM_NAME
-from mrcal.io.progress import progress
+from mrcal.io.progress import bar, progress
 
 REFERENCE_CURRENT = 1.0  # A; the one solve that linear materials scale to every current
 
@@ -188,10 +189,10 @@ def linear_film_means(mesh, materials, density_per_ampere, solver=factorized_sol
 
 
 def solve_chain(section, materials, spacing, eccentricities, currents, solver=factorized_solve,
-                progress_desc=None, max_cg=10):
+                progress_desc=None, max_cg=10, on_position=None):
     """Solve consecutive positions, each reusing and warm-started from the ones before it (its
     pattern, ordering, Newton's starting points and the factorisations of its tangents, see
-    fem.TangentFactors for ``max_cg``)."""
+    fem.TangentFactors for ``max_cg``); ``on_position()`` is called after each."""
     results, tangents = [], TangentFactors(max_cg)
     steps = eccentricities if progress_desc is None else progress(
         eccentricities, total=len(eccentricities), desc=progress_desc)
@@ -202,13 +203,44 @@ def solve_chain(section, materials, spacing, eccentricities, currents, solver=fa
         for e in steps:
             results.append(solve_position(section, materials, spacing, e, currents, solver,
                                           results[-2:], tangents))
+            if on_position is not None:
+                on_position()
     tangents.clear()
     return results
 
 
+_solved = None  # in a sweep's worker process: the queue that counts its solved positions
+
+
+def _count_in(queue):
+    global _solved
+    _solved = queue
+
+
 def _chain_in_worker(args):
-    """solve_chain in a worker process; the problems (large arrays) stay behind."""
-    return [replace(r, problem=None) for r in solve_chain(*args)]
+    """solve_chain in a worker process, each solved position counted on the parent's queue;
+    the problems (large arrays) stay behind."""
+    on_position = None if _solved is None else (lambda: _solved.put(1))
+    return [replace(r, problem=None) for r in solve_chain(*args, on_position=on_position)]
+
+
+def _collect(futures, solved, positions):
+    """The chains' results, in order, with a bar that moves at every position solved."""
+    shown = bar(positions, desc="FEM sweep", unit="positions", number_format="d")
+    count = 0
+    try:
+        while count < positions:
+            try:
+                solved.get(timeout=0.2)
+            except queue.Empty:
+                if all(f.done() for f in futures):
+                    break                   # a chain failed: its error is raised below
+                continue
+            count += 1
+            shown.update(1)
+    finally:
+        shown.close()
+    return [result for future in futures for result in future.result()]
 
 
 def default_workers(materials):
@@ -248,12 +280,13 @@ def run_sweep(section, materials, spacing, sweep, solver=factorized_solve, worke
                            solver, "FEM sweep", max_cg)
     chains = [c for c in balanced_chains(eccentricities, workers) if c.size]
     context = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
-    with ProcessPoolExecutor(len(chains), mp_context=context) as pool:
+    solved = context.Queue()
+    with ProcessPoolExecutor(len(chains), mp_context=context, initializer=_count_in,
+                             initargs=(solved,)) as pool:
         futures = [pool.submit(_chain_in_worker, (section, materials, spacing, chain,
                                                   sweep.solved_currents, solver, None, max_cg))
                    for chain in chains]
-        done = progress(futures, total=len(futures), desc="FEM sweep (chains)")
-        return [result for future in done for result in future.result()]
+        return _collect(futures, solved, len(eccentricities))
 
 
 def induction_table(results, sweep, reference=None):

@@ -320,8 +320,10 @@ class RecordingMap:
         best = min(h["objective"] for h in self.history)
         self.bar.update(1)
         self.bar.set_postfix_str(f"best {best:.4g}")
-        log.info("generation %d: %d candidates, best objective so far %.4g", self.generation - 1,
-                 len(candidates), best)
+        # a line per generation where no bar shows it (a log file, a pipe)
+        log.log(logging.DEBUG if progress.enabled() else logging.INFO,
+                "generation %d: %d candidates, best objective so far %.4g", self.generation - 1,
+                len(candidates), best)
         return [float(v) for v in values]
 
 
