@@ -4,6 +4,7 @@ optimiser on a problem with a known answer through the same code path."""
 
 import csv
 import dataclasses
+import json
 import shutil
 import sys
 
@@ -304,3 +305,62 @@ def test_the_optimised_schedule_beats_the_hand_choice_on_the_paper_rig(tmp_path,
     assert best["peak_force_N"] <= reference["peak_force_N"] * (1 + 1e-9)
     assert mrcal.Study.from_toml(out / "best_schedule.toml")
     assert (out / "best" / "report.html").is_file() and (out / "history.csv").is_file()
+
+
+SHORT_PROFILE = {"speed.end_time_s": 0.2, "speed.ramp_start_s": 0.0, "speed.ramp_duration_s": 0.2,
+                 "outputs.figures": False}
+
+
+class InProcess:
+    """An executor that runs the points one after the other in this process: no interpreter
+    to start (most of a tiny study's time on a loaded machine), the same rows."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *error):
+        pass
+
+    def completed(self, fn, items):
+        for i, item in enumerate(items):
+            yield i, fn(item)
+
+    def map(self, fn, items):
+        return [fn(item) for item in items]
+
+
+@pytest.mark.parametrize("profile", [pytest.param(SHORT_PROFILE, id="short profile"),
+                                     pytest.param({}, id="as shipped", marks=pytest.mark.slow)])
+def test_every_map_of_the_shipped_study_varies(tmp_path, profile):
+    # the shipped study on the corners of its grid (2 x 2 of its 3 x 3; the [damper] law
+    # instead of the FEM: the keys varied are the rotor's): both maps of the page's case vary
+    # and the page states no flat map. By default on the short profile of these tests (the
+    # keys act on the case shown), the shipped quick profile (20 s) in the slow run
+    from mrcal.studies.figures import flat_maps
+    from mrcal.studies.spec import ConfiguredLaw, Grid
+
+    spec = parse_study_file("examples/study.toml")
+    corners = Grid({key: [values[0], values[-1]] for key, values in spec.design.axes.items()})
+    spec = dataclasses.replace(spec, design=corners, calibration=ConfiguredLaw(),
+                               base=spec.base.with_values(profile))
+    result = run_study(spec, tmp_path / "out", InProcess())
+    assert not result.failed and len(result.rows) == 4
+    assert {k for k in spec.keys} == {"current.high_A", "damper.clearance_mm"}
+    role = json.loads((result.folder / "study.json").read_text())["figure_case"]
+    assert role == "high" and flat_maps(result.rows, role) == []
+    assert "Every point gives the same" not in result.page.read_text()
+
+
+def test_a_flat_map_is_found_and_stated_on_the_page(tmp_path):
+    # the old shipped study's flaw: a key the case shown ignores gives one colour per map
+    from mrcal.studies.figures import flat_maps
+    from mrcal.studies.page import write_page
+
+    row = {"status": "done", "controlled.peak_amplitude_m": 3e-4,
+           "controlled.peak_force_B1_N": 100.0, "controlled.peak_force_B2_N": 90.0}
+    rows = [{**row, "point": f"p{i}", "current.high_A": a} for i, a in enumerate((1.5, 2.0))]
+    assert flat_maps(rows, "controlled") == ["peak orbit radius", "peak transmitted force"]
+    page = write_page(tmp_path, {}, rows, ["current.high_A"], "controlled", []).read_text()
+    assert page.count("Every point gives the same") == 2
+    rows[1]["controlled.peak_amplitude_m"] = 2e-4
+    assert flat_maps(rows, "controlled") == ["peak transmitted force"]

@@ -26,7 +26,7 @@ def figure_map(rows, keys, role):
     rows = _done(rows, role)
     amplitude = np.array([r[f"{role}.peak_amplitude_m"] for r in rows]) * 1e6
     force = np.array([peak_force(r, role) for r in rows])
-    fig = Figure(figsize=(10.0, 4.2))
+    fig = Figure(figsize=(10.0, 4.2), layout="constrained")  # colour bars clear the labels
     axes = fig.subplots(1, 2)
     x = _numeric(rows, keys[0])
     y = _numeric(rows, keys[1]) if len(keys) > 1 else None
@@ -47,6 +47,24 @@ def figure_map(rows, keys, role):
         ax.grid(alpha=0.3)
     fig.suptitle(f"case {role}: peak orbit and peak transmitted force (max of B1, B2)")
     return fig
+
+
+MAP_QUANTITIES = {"peak orbit radius": lambda row, role: row[f"{role}.peak_amplitude_m"],
+                  "peak transmitted force": peak_force}
+FLAT = 1e-3  # relative spread below which a map shows one colour: the keys do not act on it
+
+
+def flat_maps(rows, role):
+    """The quantities of the map of case ``role`` that do not vary over the finished points
+    (relative spread (max - min) / max below :data:`FLAT`): a study whose varied keys do not
+    act on the case shown. Empty when every map varies."""
+    rows = _done(rows, role)
+    flat = []
+    for name, of in MAP_QUANTITIES.items():
+        values = np.array([of(r, role) for r in rows], dtype=float)
+        if values.size > 1 and np.ptp(values) <= FLAT * np.abs(values).max():
+            flat.append(name)
+    return flat
 
 
 def pareto_front(amplitude, force):

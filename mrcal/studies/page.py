@@ -7,6 +7,7 @@ import html
 
 from mrcal import __version__
 from mrcal.io.output import write_text
+from mrcal.studies.figures import flat_maps
 from mrcal.studies.table import peak_force
 
 _STYLE = ("body{font-family:sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem}"
@@ -61,6 +62,14 @@ CAPTIONS = {"study_map.png": "Peak orbit radius and peak transmitted force over 
                                 "joins the points no other point beats in both."}
 
 
+def _flat_note(quantity, role):
+    return (f'<p class="failed">Every point gives the same {html.escape(quantity)} of case '
+            f"<code>{html.escape(role)}</code>: the keys varied do not act on it (the controlled "
+            "case follows <code>current.control_currents_A</code>, not "
+            "<code>current.high_A</code>; <code>current.cases</code> in the base chooses the "
+            "cases run).</p>")
+
+
 def write_page(out, info, rows, keys, role, figures):
     """Write ``out/study.html``; returns its path."""
     stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
@@ -85,6 +94,7 @@ def write_page(out, info, rows, keys, role, figures):
              f"<ul>{upstream}</ul>"]
     if role:
         parts.append(f"<h2>Figures</h2><p>Case shown: <code>{html.escape(role)}</code>.</p>")
+        parts += [_flat_note(name, role) for name in flat_maps(rows, role)]
     parts += [_figure(out / name, CAPTIONS.get(name, name)) for name in figures
               if (out / name).exists()]
     parts += ["<h2>Points</h2>", _points_table(rows, keys, role, out)]
