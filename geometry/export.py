@@ -1,14 +1,18 @@
-"""Mesh export through meshio (VTU for ParaView, MSH for gmsh), with region tags and names.
+"""Mesh export through meshio (VTU for ParaView, MSH for gmsh), with region ids and names.
 
-Region names travel with the file:
+Every file numbers the regions alike: the region id is the mesh's tag plus
+:data:`MSH_PHYSICAL_OFFSET` (gmsh reserves physical group 0 for "no group", and air has tag 0,
+geometry.regions.AIR: air 1, shaft 2, ... coil 2 (bottom) 15), and the name table goes with it:
 
-* VTU: cell data "region" holds the geometry.regions tag of each triangle, and a ``<FieldData>``
-  block holds one integer array per region, named after it, whose value is its tag (ParaView
-  lists them under Information > Data Arrays; meshio reads them back as ``field_data``).
-* MSH (gmsh 2.2): ``$PhysicalNames``. gmsh reserves physical group 0 for "no group", and air has
-  tag 0 (geometry.regions.AIR), so on export only the physical group is the tag plus
-  :data:`MSH_PHYSICAL_OFFSET` (air 1, shaft 2, ... coil 2 (bottom) 15); the elementary
-  (geometrical) entity keeps the tag itself.
+* VTU: the integer cell array ``region_id``, and a ``<FieldData>`` block of one integer array
+  per region, named after it, whose value is its id (ParaView lists them under Information >
+  Data Arrays and colours by ``region_id``; meshio reads them back as ``field_data``). The cell
+  array ``region`` keeps the mesh's own tag.
+* MSH (gmsh 2.2): the physical group of each triangle is its region id, named in
+  ``$PhysicalNames``; the elementary (geometrical) entity keeps the tag itself.
+
+The names are those of the mesh's region table (``TaggedMesh.regions``: the built-in section's,
+or the physical groups of a user's drawing).
 """
 
 import html
@@ -57,9 +61,24 @@ def _add_vtu_field_data(path, field_data):
     path.write_bytes(text.replace(marker, marker + f"<FieldData>{arrays}</FieldData>".encode(), 1))
 
 
-def region_field_data(offset=0):
-    """``{region name: [tag + offset, 2]}`` (meshio's field_data: number and dimension)."""
-    return {name: np.array([tag + offset, 2]) for tag, name in sorted(NAMES.items())}
+def region_names(tagged_mesh=None):
+    """``{tag: name}`` of the mesh's region table (the built-in names without a mesh)."""
+    regions = getattr(tagged_mesh, "regions", None)
+    return dict(NAMES) if regions is None else regions.names()
+
+
+def region_field_data(tagged_mesh=None):
+    """``{region name: [region id, 2]}`` (meshio's field_data: number and dimension), the id
+    being the tag plus :data:`MSH_PHYSICAL_OFFSET` in every file."""
+    return {name: np.array([tag + MSH_PHYSICAL_OFFSET, 2])
+            for tag, name in sorted(region_names(tagged_mesh).items())}
+
+
+def region_cell_data(tagged_mesh):
+    """Cell arrays ``region_id`` (tag + :data:`MSH_PHYSICAL_OFFSET`, the id of the name table)
+    and ``region`` (the mesh's tag), int32, shape (n_triangles,)."""
+    tags = tagged_mesh.tags.astype(np.int32)
+    return {"region_id": [tags + MSH_PHYSICAL_OFFSET], "region": [tags]}
 
 
 def to_meshio(tagged_mesh, point_data=None, cell_data=None):
@@ -74,24 +93,22 @@ def to_meshio(tagged_mesh, point_data=None, cell_data=None):
     import meshio
 
     points = np.column_stack((tagged_mesh.points.T, np.zeros(tagged_mesh.n_nodes)))
-    cells = {"region": [tagged_mesh.tags.astype(np.int32)]}
+    cells = region_cell_data(tagged_mesh)
     cells.update({name: [np.asarray(v)] for name, v in (cell_data or {}).items()})
     return meshio.Mesh(points, [("triangle", tagged_mesh.triangles.T.astype(np.int64))],
                        point_data=dict(point_data or {}), cell_data=cells,
-                       field_data=region_field_data())
+                       field_data=region_field_data(tagged_mesh))
 
 
 def write_mesh(path, tagged_mesh):
     """Write the mesh to ``path``; the suffix chooses the format (.vtu, .msh, ...).
 
-    For .msh the regions are gmsh physical groups ``tag + MSH_PHYSICAL_OFFSET`` with their names
-    in ``$PhysicalNames``. Coordinates in metres.
+    For .msh the regions are gmsh physical groups, their region ids, with their names in
+    ``$PhysicalNames``: the ids and names of the VTU. Coordinates in metres.
     """
     mesh = to_meshio(tagged_mesh)
     if str(path).endswith(".msh"):
-        tags = mesh.cell_data["region"][0]
-        mesh.cell_data = {"gmsh:physical": [tags + MSH_PHYSICAL_OFFSET],
-                          "gmsh:geometrical": [tags]}
-        mesh.field_data = region_field_data(MSH_PHYSICAL_OFFSET)
+        mesh.cell_data = {"gmsh:physical": mesh.cell_data["region_id"],
+                          "gmsh:geometrical": mesh.cell_data["region"]}
         return write_meshio(path, mesh, file_format="gmsh22", binary=False)
     return write_meshio(path, mesh)

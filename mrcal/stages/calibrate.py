@@ -154,9 +154,35 @@ class Calibration(Displayed):
                          "T"))
         return rows
 
+    def write_field(self, path, position, current):
+        """Write the field of ``position`` (a solved PositionResult) at ``current`` (A) as a
+        VTU for ParaView (fem.export.write_field_vtu: A, B nodal and per cell, J, the material
+        and nu, the region and material names)."""
+        from fem.export import write_field_vtu
+        path = write_field_vtu(path, position.mesh, position.field(current), self.materials,
+                               self.section.current_density_per_ampere)
+        record_written(path)
+        return path
+
+    def write_all_fields(self, folder):
+        """Every solved position at every current of the table, in ``folder/fields/``, and
+        their ParaView collection ``fields/sweep.pvd`` (``outputs.fields = "all"``)."""
+        from fem.export import write_pvd
+
+        (folder / "fields").mkdir(exist_ok=True)
+        entries = []
+        for k, position in enumerate(self.positions):
+            for current in np.unique(self.table["current_A"]):
+                name = f"field_e{k:02d}_{current:g}A.vtu"
+                self.write_field(folder / "fields" / name, position, current)
+                entries.append((name, f"eccentricity {position.eccentricity * 1e3:.4g} mm, "
+                                      f"{current:g} A"))
+        path = write_pvd(folder / "fields" / "sweep.pvd", entries)
+        record_written(path)
+        return path
+
     def save(self, folder, argv=("calibrate",)):
         """Write every file of ``mrcal calibrate`` into ``folder`` (made if missing)."""
-        from fem.export import write_field_vtu
         from mrcal.report.calibration_figures import CONCENTRIC_CURRENT, ECCENTRIC_CURRENT
 
         first, last = self.positions[0], self.positions[-1]
@@ -167,8 +193,9 @@ class Calibration(Displayed):
             write_csv(folder / "fit_residuals.csv", self.residuals())
             for name, position, current in (("field_concentric_1A.vtu", first, CONCENTRIC_CURRENT),
                                             ("field_eccentric_2A.vtu", last, ECCENTRIC_CURRENT)):
-                record_written(write_field_vtu(folder / name, position.mesh,
-                                               position.field(current)))
+                self.write_field(folder / name, position, current)
+            if outputs["fields"] == "all":
+                self.write_all_fields(folder)
             if outputs["figures"]:
                 for name, fig in self.figures().items():
                     save_figure(fig, folder / name, dpi=outputs["dpi"])

@@ -2,7 +2,7 @@
 
 Writes ``campbell.csv`` (whirl frequencies against speed, forward and backward, on the cage
 springs), ``campbell_locked.csv`` (the same with the dampers locked, on the rolling bearings),
-``critical_speeds.json`` and ``campbell.png``.
+``critical_speeds.json``, ``campbell.png`` and ``fig10_rotor.png`` (the rotor drawn to scale).
 """
 
 import dataclasses
@@ -76,6 +76,10 @@ class CampbellResult(Displayed):
         """The Campbell diagram (paper fig. 12), a matplotlib Figure (same as :meth:`figure`)."""
         return self.figure()
 
+    def rotor_figure(self):
+        """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
+        return rotor_figure(self.study)
+
     def _headline(self):
         return "critical speeds: " + ", ".join(
             f"{key.replace('_rad_per_s', '')} {' '.join(f'{w:.1f}' for w in values)}"
@@ -97,6 +101,14 @@ class CampbellResult(Displayed):
                 "speed_range_rad_per_s": [float(self.speeds[0]), float(self.speeds[-1])]})
             if outputs["figures"]:
                 save_figure(self.figure(), folder / "campbell.png", dpi=int(outputs["dpi"]))
+                save_figure(self.rotor_figure(), folder / "fig10_rotor.png",
+                            dpi=int(outputs["dpi"]))
+
+
+def rotor_figure(study):
+    """Paper fig. 10 of ``study``: the rotor drawn from its [rotor] and [damper] values."""
+    from mrcal.report.runup_figures import figure_rotor
+    return inline(figure_rotor(study.si("rotor"), study.si("damper")))
 
 
 def campbell_speeds(study):

@@ -123,9 +123,16 @@ class RunUps(Displayed, Mapping):
         return {name: case.columns for name, case in self.cases.items()}
 
     def figures(self):
-        """``{file name: Figure}``: the paper's figures 11, 13-18 and the overlay."""
+        """``{file name: Figure}``: the paper's figures 10 (the rotor), 11, 13-18 and the
+        overlay."""
         from mrcal.report.runup_figures import runup_figures
-        return runup_figures(self.columns, self.summary["critical_speeds"])
+        return {**runup_figures(self.columns, self.summary["critical_speeds"]),
+                "fig10_rotor.png": self.rotor_figure()}
+
+    def rotor_figure(self):
+        """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
+        from mrcal.stages.campbell import rotor_figure
+        return rotor_figure(self.study)
 
     def plot_overlay(self):
         """Orbit radius and transmitted force of every case against speed, as a Figure."""

@@ -24,6 +24,11 @@ SECTIONS = {
         "figures": Param(True, None, "write PNG figures beside the data", source="choice"),
         "dpi": Param(130, None, "resolution of the PNG figures, dots per inch", source="choice",
                      check="positive"),
+        "fields": Param("two", None, "field files (VTU) of the calibration for ParaView: 'two' "
+                        "(concentric at 1 A, most eccentric at 2 A) or 'all' (every position at "
+                        "every current, in calibrate/fields/ with their collection sweep.pvd; "
+                        "about 2 MB each on the default mesh)", source="choice",
+                        choices=("two", "all")),
     },
     "limits": {
         "max_elements": Param(2_000_000, None, "largest mesh (P2 triangles) a run may build: "
