@@ -24,18 +24,22 @@ def figure_png(fig, dpi=NOTEBOOK_DPI):
     return buffer.getvalue()
 
 
-class InlineFigure(Figure):
-    """A matplotlib Figure that displays itself in a notebook (IPython's ``_repr_png_``)."""
+class _InlinePNG:
+    """The ``_repr_png_`` of one figure (a picklable callable, not a lambda)."""
 
-    def _repr_png_(self):
-        return figure_png(self)
+    def __init__(self, fig):
+        self.fig = fig
+
+    def __call__(self):
+        return figure_png(self.fig)
 
 
 def inline(fig):
-    """``fig``, made to display itself inline; it stays a matplotlib Figure (a subclass with
-    no state of its own, so only the class changes)."""
-    if isinstance(fig, Figure) and not isinstance(fig, InlineFigure):
-        fig.__class__ = InlineFigure
+    """``fig``, made to display itself inline in a notebook: IPython calls an object's
+    ``_repr_png_``, given here to the instance, so the figure stays exactly a matplotlib
+    ``Figure``."""
+    if isinstance(fig, Figure) and not isinstance(getattr(fig, "_repr_png_", None), _InlinePNG):
+        fig._repr_png_ = _InlinePNG(fig)
     return fig
 
 
