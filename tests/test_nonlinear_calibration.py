@@ -2,6 +2,7 @@
 tabulated law B(h, I) and its use by the run-up; bad B-H tables in the configuration."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -289,3 +290,45 @@ def test_full_mesh_steel_stays_below_2_5_tesla(tmp_path, cli):
                         "-q"])
     assert status == 0
     assert np.all(read_csv(out / "induction.csv")["B_peak_steel_T"] <= 2.5)
+
+
+# --------------------------------------------------------------------------- the report's story
+
+
+def test_the_report_tells_the_saturation_story_with_the_run_up_currents(nonlinear_run,
+                                                                       tmp_path):
+    # the realistic rig's milliampere currents: the report's section draws the curves with
+    # their knees, B(h) at those currents, and states B there from the file's own law
+    from mrcal.io.output import save_figure
+    from mrcal.report import calibration_figures as figures
+    from mrcal.report.document import Figure, Heading
+    from mrcal.report.page import (_figure_blocks, draw_report_figures, paper_figures,
+                                   saturation_blocks)
+
+    study = Study.default().with_values({"current.low_A": 0.005, "current.high_A": 0.04,
+                                         "materials.model": "nonlinear"})
+    out = tmp_path / "run"
+    shutil.copytree(nonlinear_run, out / "calibrate")
+    law = InductionLaw.from_json(out / "calibrate" / "calibration.json")
+    save_figure(figures.figure_bh_curves(materials_of(study)), out / "calibrate" /
+                "bh_curves.png", dpi=40)
+    draw_report_figures(study.with_values({"outputs.dpi": 40}), out)
+    assert (out / "report" / "saturation_at_run_currents.png").read_bytes()[:4] == b"\x89PNG"
+    [paragraph] = saturation_blocks(out, study)
+    for current in (0.005, 0.04):
+        assert f"{current:g} A: {float(law.B(1e-3, current)):.3g} T" in paragraph.text
+    knee = json.loads((out / "calibrate" / "calibration.json").read_text())["knee_B_T"]["steel"]
+    assert f"knee {knee:.3g} T" in paragraph.text
+    blocks = _figure_blocks(out, paper_figures({}), study)
+    headings = [b.anchor for b in blocks if isinstance(b, Heading)]
+    assert headings.index("sec-saturation") == headings.index("sec-fit") + 1
+    shown = [b.anchor for b in blocks if isinstance(b, Figure)]
+    assert {"bh-curves", "b-at-run"} <= set(shown)
+
+
+def test_a_linear_report_has_no_saturation_section(quick_run):
+    from mrcal.report.document import Heading
+    from mrcal.report.page import _figure_blocks, paper_figures
+
+    blocks = _figure_blocks(quick_run, paper_figures({}))
+    assert "sec-saturation" not in [b.anchor for b in blocks if isinstance(b, Heading)]

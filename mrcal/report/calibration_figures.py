@@ -40,6 +40,7 @@ def calibration_figures(calibration):
         figures["saturation_map_2A.png"] = figure_saturation(last, extreme, ECCENTRIC_CURRENT,
                                                              c.materials)
         figures["induction_vs_current.png"] = figure_induction_current(c)
+        figures["bh_curves.png"] = figure_bh_curves(c.materials)
     return figures
 
 
@@ -60,12 +61,14 @@ def _panel_induction(ax, table, column, currents, title):
 
 
 def figure_induction_both(table, currents):
-    """Paper fig. 8, both models side by side: linear (initial mu_r) and saturating."""
-    fig, axes = subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    """Paper fig. 8, both models side by side, each on its own y-axis (the linear one grows
+    without bound): linear (initial mu_r) and saturating."""
+    fig, axes = subplots(1, 2, figsize=(11, 4.4))
     _panel_induction(axes[0], table, "B_linear_reference_T", currents,
                      "linear: each material at its initial mu_r")
     _panel_induction(axes[1], table, "B_mean_abs_T", currents, "nonlinear: B-H curves")
-    axes[0].set_ylabel("mean induction in the film |B| [T]")
+    for ax in axes:
+        ax.set_ylabel("mean induction in the film |B| [T]")
     axes[1].legend(title="coil current")
     fig.suptitle("FEM: mean film induction (top and bottom films)")
     return fig
@@ -190,6 +193,84 @@ def figure_induction_current(calibration):
     ax.set_title(f"B(I) at the nominal film h = {_mm(h):g} mm", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
+    return fig
+
+
+def figure_bh_curves(materials):
+    """The B-H curves solved (steel, MR fluid), each with its initial permeability and its
+    knee (fem.BHCurve.knee: the secant mu_r halved)."""
+    from fem import MU0
+    fig, axes = subplots(1, 2, figsize=(11, 4.2))
+    for ax, name, label in ((axes[0], "steel", "steel"), (axes[1], "mr_fluid", "MR fluid")):
+        curve = materials.material(name)
+        if curve.is_linear:
+            ax.set_title(f"{label}: linear, mu_r = {curve.mu_r_initial:g}", fontsize=9)
+            continue
+        knee = curve.knee
+        h_knee = float(curve.h_of_b(knee))
+        h = np.geomspace(h_knee * 1e-3, max(curve.h_max, 30 * h_knee), 300)
+        ax.semilogx(h, curve.b_of_h(h), "-", color="C0",
+                    label=f"{getattr(curve, 'name', label)}")
+        initial = MU0 * curve.mu_r_initial * h
+        shown = initial <= 1.3 * curve.b_max
+        ax.semilogx(h[shown], initial[shown], "--", color="0.5", lw=0.8,
+                    label=f"initial mu_r = {curve.mu_r_initial:.4g} (the linear model)")
+        ax.plot([h_knee], [knee], "o", color="C3", label=f"knee {knee:.3g} T at "
+                f"{h_knee:.3g} A/m (secant mu_r halved)")
+        ax.axhline(knee, color="C3", lw=0.6, ls=":")
+        ax.set_title(f"{label}: B-H curve solved", fontsize=9)
+        ax.legend(fontsize=7)
+    for ax in axes:
+        ax.set_xlabel("field strength H [A/m]")
+        ax.set_ylabel("flux density B [T]")
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle("B-H curves of the saturating materials, with their knees")
+    return fig
+
+
+def run_currents(study):
+    """The coil currents the run-up holds: current.low_A and current.high_A, A (both even
+    when current.cases picks one: they bound the controlled table too)."""
+    current = study.si("current")
+    return tuple(sorted({float(current["low"]), float(current["high"])}))
+
+
+def figure_run_currents(table, law, currents, clearance):
+    """The saturation story at the run-up's ``currents`` (A) and ``clearance`` (m): B(I) at
+    that film on log axes (the linear model a line of slope 1, saturation bending below it),
+    and B(h) at those currents for the linear model and for the saturating law, each on its
+    own y-axis. ``table`` is the calibration's induction.csv, ``law`` its tabulated law."""
+    lowest = np.isclose(table["current_A"], table["current_A"].min())
+    order = np.argsort(table["film_thickness_m"][lowest])
+    h = table["film_thickness_m"][lowest][order]
+    per_ampere = (table["B_linear_reference_T"][lowest] / table["current_A"][lowest])[order]
+    fig, axes = subplots(1, 3, figsize=(15, 4.4))
+    i_line = np.geomspace(min(min(currents), table["current_A"].min()) / 2,
+                          table["current_A"].max(), 200)
+    axes[0].loglog(i_line, np.interp(clearance, h, per_ampere) * i_line, "-", color="C0",
+                   label="linear (initial mu_r)")
+    axes[0].loglog(i_line, law.B(clearance, i_line), "-", color="C3", label="saturating law")
+    for k, current in enumerate(currents):
+        b = float(law.B(clearance, current))
+        axes[0].plot([current], [b], "o", color=f"C{k + 1}", label=f"{current:g} A: {b:.3g} T")
+        axes[1].plot(_mm(h), per_ampere * current, "o-", ms=3, color=f"C{k + 1}",
+                     label=f"{current:g} A")
+        h_line = np.linspace(h.min(), h.max(), 200)
+        axes[2].plot(_mm(h_line), law.B(h_line, current), "-", color=f"C{k + 1}",
+                     label=f"{current:g} A")
+    axes[0].set_xlabel("coil current I [A]")
+    axes[0].set_title(f"B(I) at the run-up clearance h = {_mm(clearance):g} mm", fontsize=9)
+    for ax, title in ((axes[1], "B(h), linear: each material at its initial mu_r"),
+                      (axes[2], "B(h), nonlinear: the tabulated law of the run-up")):
+        ax.axvline(_mm(clearance), color="k", lw=0.7, ls="--",
+                   label=f"run-up clearance {_mm(clearance):g} mm")
+        ax.set_xlabel("film thickness h [mm]")
+        ax.set_title(title, fontsize=9)
+    for ax in axes:
+        ax.set_ylabel("mean induction in the film |B| [T]")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle("The run-up's currents on the calibration")
     return fig
 
 

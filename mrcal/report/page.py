@@ -77,6 +77,13 @@ def paper_figures(case_names):
         PaperFigure("b-of-i", "calibrate/induction_vs_current.png",
                     "Nonlinear materials only: B(I) at the nominal film, the linear model "
                     "against the saturating FEM and its tabulated law, with the knees."),
+        PaperFigure("bh-curves", "calibrate/bh_curves.png",
+                    "Nonlinear materials only: the B–H curves solved, each with its initial "
+                    "permeability (the linear model) and its knee (secant mu_r halved)."),
+        PaperFigure("b-at-run", f"{REPORT_FOLDER}/saturation_at_run_currents.png",
+                    "Nonlinear materials only: the run-up's currents on the calibration: B(I) at "
+                    "the run-up clearance (log axes), and B(h) at those currents for the linear "
+                    "model and the saturating law, each on its own y-axis."),
         PaperFigure("fig10", f"{REPORT_FOLDER}/fig10_rotor.png",
                     "Paper fig. 10: the rotor drawn from the configuration: centre of gravity, "
                     "supports B1 and B2 at their positions, cage springs and MR dampers."),
@@ -207,8 +214,8 @@ def nonlinear_caveat(calibration):
             f"largest value over the sweep): " + "; ".join(parts) + ". Initial relative "
             f"permeabilities: steel {mu.get('steel', float('nan')):.0f}, MR fluid "
             f"{mu.get('mr_fluid', float('nan')):.2f} (the paper's 2000 and 5): the linear model "
-            "the saturating one is compared with uses these. See saturation_map_2A.png and "
-            "induction_vs_current.png in the calibration folder.")
+            "the saturating one is compared with uses these. The figures are in the section "
+            "Saturation below.")
 
 
 def law_of_summary(law):
@@ -297,15 +304,22 @@ def _caveat_blocks(out, study):
 # --------------------------------------------------------------------------- figures
 
 
-def _figure_blocks(out, figures):
+SATURATION_FIGURES = ("bh-curves", "saturation", "b-of-i", "b-at-run")
+
+
+def _figure_blocks(out, figures, study=None):
     """Figure blocks of the files that exist, with the tables the text refers to."""
     present = [f for f in figures if (out / f.file).exists()]
     by_anchor = {f.anchor: Figure(out / f.file, f.caption, f.anchor) for f in present}
+    saturation = (("Saturation", "sec-saturation", SATURATION_FIGURES,
+                   lambda out: saturation_blocks(out, study)),) \
+        if any(a in by_anchor for a in SATURATION_FIGURES) else ()
     sections = (
         ("Mesh and cross-section", "sec-mesh", ("fig4", "fig4-film"), _mesh_text),
         ("Magnetic field", "sec-field", ("fig5", "fig6", "fig7", "fig7-line"), None),
         ("B(h) table", "sec-bh", ("fig8",), _bh_blocks),
         ("Fit against the paper", "sec-fit", ("fig9",), _fit_blocks),
+        *saturation,
         ("Rotor", "sec-rotor", ("fig10", "fig11"), None),
         ("Campbell diagram", "sec-campbell", ("fig12",), _campbell_blocks),
         ("Run-up", "sec-runup", ("fig13", "fig14", "fig15", "fig16", "fig17", "fig18",
@@ -323,6 +337,35 @@ def _figure_blocks(out, figures):
         blocks.append(Heading("Other figures", 3, "sec-other"))
         blocks += [Figure(p, p.stem.replace("_", " ")) for p in others]
     return blocks
+
+
+def saturation_blocks(out, study=None):
+    """The saturation story's text: the curves and their knees, where the steel saturates, and
+    what the run-up's currents give at its clearance (from calibration.json and its law)."""
+    path = out / "calibrate" / "calibration.json"
+    record = read_json(path) or {}
+    knees, mu = record.get("knee_B_T", {}), record.get("materials", {}).get("mu_r_initial", {})
+    if not knees:
+        return []
+    curves = "; ".join(
+        f"{MATERIAL_NAME[name]} `{record['materials'].get(name + '_curve')}`: initial mu_r "
+        f"{mu.get(name, float('nan')):.4g}, knee {knees[name]:.3g} T"
+        for name in MATERIAL_NAME if name in knees)
+    text = (f"The B–H curves solved: {curves} (the knee is the lowest B where the secant "
+            "permeability B/(mu0 H) has fallen to half its initial value). The paper's linear "
+            "model is each curve's initial slope; below the knees both agree, above them the "
+            "saturating FEM gives less induction than the linear model.")
+    if study is not None:
+        from dynamics.film.law import InductionLaw
+        from mrcal.report.calibration_figures import run_currents
+        law, c = InductionLaw.from_json(path), study.si("damper")["clearance"]
+        fluid = knees.get("mr_fluid")
+        at = ", ".join(f"{i:g} A: {float(law.B(c, i)):.3g} T"
+                       + (f" ({100 * float(law.B(c, i)) / fluid:.0f} % of the fluid's knee)"
+                          if fluid else "") for i in run_currents(study))
+        text += (f" The run-up holds the currents {', '.join(f'{i:g} A' for i in run_currents(study))}"
+                 f"; at its clearance of {c * 1e3:g} mm the law gives {at}.")
+    return [Paragraph(text)]
 
 
 def _mesh_text(out):
@@ -505,13 +548,31 @@ def _config_blocks(study):
 
 
 def draw_report_figures(study, out):
-    """Figures the report draws from the configuration itself: fig. 10, the rotor."""
+    """Figures the report draws from the configuration itself: fig. 10, the rotor, and, with
+    a saturating calibration, the run-up's currents on it (they are not inputs of the
+    calibrate stage, so its folder cannot hold that figure)."""
     from mrcal.report.runup_figures import figure_rotor
     outputs = study.si("outputs")
     if not outputs["figures"]:
         return
     fig = figure_rotor(study.si("rotor"), study.si("damper"))
     save_figure(fig, out / REPORT_FOLDER / "fig10_rotor.png", dpi=int(outputs["dpi"]))
+    fig = saturation_figure(study, out)
+    if fig is not None:
+        save_figure(fig, out / REPORT_FOLDER / "saturation_at_run_currents.png",
+                    dpi=int(outputs["dpi"]))
+
+
+def saturation_figure(study, out):
+    """The run-up's currents on a saturating calibration of ``out/calibrate``, or None."""
+    from dynamics.film.law import InductionLaw
+    from mrcal.report.calibration_figures import figure_run_currents, run_currents
+    path = out / "calibrate" / "calibration.json"
+    if "tabulated_law" not in (read_json(path) or {}):
+        return None
+    return figure_run_currents(read_csv(out / "calibrate" / "induction.csv"),
+                               InductionLaw.from_json(path), run_currents(study),
+                               study.si("damper")["clearance"])
 
 
 def report_blocks(study, out, records, quick=False):
@@ -527,7 +588,7 @@ def report_blocks(study, out, records, quick=False):
               Contents()]
     blocks += _finding_blocks(out, study, anchors)
     blocks += _caveat_blocks(out, study)
-    blocks += _figure_blocks(out, figures)
+    blocks += _figure_blocks(out, figures, study)
     blocks += [Heading("Files of the run", 2, "files"),
                Paragraph("Relative links: they work while this page sits in its run folder."),
                Links(file_links(out))]
