@@ -30,6 +30,7 @@ import numpy as np
 from dynamics.defaults import (ATOL, KAPPA, MAX_RHS, MAX_STEP, METHOD, RECORD, RTOL,  # noqa: F401
                                Value)
 from dynamics.errors import DynamicsError
+from dynamics.film.yield_stress import mrf_132dg
 from dynamics.rotor.profiles import ConstantCurrent, CurrentVsSpeed, SineRamp
 from dynamics.rotor.rigid import RigidRotor
 
@@ -66,11 +67,30 @@ DAMPER = {
                           "an oil-based fluid"),
 }
 
+COMPARISON_INDUCTION_T = 1.0
+"""Induction at which the example fluid is compared with a commercial one, T: the paper's law
+gives about 1 T per ampere in the 1 mm film, so the films see about 1 T at 1 A."""
+
+
+def commercial_k_tau(b=COMPARISON_INDUCTION_T):
+    """The k_tau (Pa/T^2) that gives the built-in commercial fluid's yield stress at ``b`` (T):
+    tau_y(b) / b^2 of LORD MRF-132DG (dynamics.film.yield_stress, its source named there).
+    The one figure every statement of how weak the example fluid is comes from."""
+    return float(mrf_132dg().tau_y(b)) / b ** 2
+
+
+def weaker_than_commercial(k_tau, b=COMPARISON_INDUCTION_T):
+    """How many times a fluid of ``k_tau`` (Pa/T^2) falls short of the commercial one at
+    ``b`` (T) in yield stress."""
+    return commercial_k_tau(b) / k_tau
+
+
 FLUID = {
     "viscosity": Value(0.33, "plastic viscosity of the MR fluid (MRF-140CG: 0.28 Pa s at "
                        "40 C): with c = 1 mm, about 1000 N s/m per film, a damping ratio of 0.25"),
     "k_tau": Value(150.0, "tau_y = k_tau B^2: a very weak MR fluid (tau_y = 0.15 kPa at "
-                   "1 T; commercial fluids are ~1e5 Pa/T^2). With the paper's law (B = 1 T per "
+                   f"1 T, {weaker_than_commercial(150.0):.0f} times less than LORD MRF-132DG's "
+                   f"{commercial_k_tau() * 1e-3:.1f} kPa there). With the paper's law (B = 1 T per "
                    "ampere at 1 mm, no saturation) a commercial fluid locks the films at 1 A far "
                    "beyond this rig's imbalance forces; this value puts the 2 A yield force of "
                    "both films (about 80 N) at half the imbalance force at the critical speed, "

@@ -7,6 +7,7 @@ import os
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -157,6 +158,17 @@ def test_caveats_state_the_fluid_against_commercial_ones_and_every_assumed_reaso
         for name, param in params.items():
             if param.source == "assumed":
                 assert document.html.escape(param.doc) in text, f"{section}.{name}"
+
+
+def test_one_figure_states_how_weak_the_default_fluid_is_everywhere(report):
+    # the README, the configuration's comment and the report: the same ratio, computed once
+    from dynamics.example import weaker_than_commercial
+
+    text, _ = report
+    ratio = f"{weaker_than_commercial(Study.default().si('fluid')['k_tau']):.0f} times"
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    assert f"about {ratio} weaker" in text and f"about {ratio} weaker" in readme
+    assert f"{ratio} less" in Study.default().schema["fluid"]["k_tau"].doc
 
 
 # --------------------------------------------------------------------------- figures

@@ -24,12 +24,9 @@ log = logging.getLogger("mrcal")
 
 REPORT_FOLDER = "report"  # figures drawn by the report itself (fig. 10), beside the stages'
 
-# Commercial MR fluid for the k_tau caveat: LORD MRF-132DG product bulletin (LORD Corporation,
-# 2011): yield stress about 40-50 kPa at about 1 T in the fluid, so k_tau = tau_y / B^2 ~ 4e4 to
-# 5e4 Pa/T^2.
-COMMERCIAL_K_TAU = (4.0e4, 5.0e4)
-COMMERCIAL_SOURCE = ("LORD MRF-132DG (LORD Corporation product bulletin): yield stress "
-                     "~40–50 kPa at ~1 T")
+# The commercial MR fluid of the k_tau caveat: the built-in LORD MRF-132DG yield-stress curve
+# (dynamics.film.yield_stress names its source), compared at dynamics.example's induction
+COMMERCIAL_SOURCE = "LORD MRF-132DG's yield-stress curve, dynamics/film/yield_stress.py"
 
 # Knees of the B-H curves, T, above which the paper's linear model (constant mu_r) overestimates
 # the permeability: low-carbon steel (AISI 1010/1018 B-H curves, e.g. ASM Handbook vol. 2,
@@ -230,18 +227,19 @@ def law_of_summary(law):
 
 def fluid_caveat(study, summary):
     """The sentence comparing the fluid's k_tau with commercial fluids, and the yield stresses."""
-    k_tau = study.si("fluid")["k_tau"]
-    low, high = COMMERCIAL_K_TAU
+    from dynamics.example import COMPARISON_INDUCTION_T, commercial_k_tau
+    k_tau, commercial = study.si("fluid")["k_tau"], commercial_k_tau()
     if k_tau <= 0:
         against = "no yield stress at all (a Newtonian film), unlike"
-    elif k_tau < low:
-        against = f"about {low / k_tau:.0f} times weaker than"
-    elif k_tau > high:
-        against = f"about {k_tau / high:.1f} times stronger than"
+    elif k_tau < 0.9 * commercial:
+        against = f"about {commercial / k_tau:.0f} times weaker than"
+    elif k_tau > 1.1 * commercial:
+        against = f"about {k_tau / commercial:.1f} times stronger than"
     else:
-        against = "within the range of"
-    text = (f"**Fluid:** k_tau = {k_tau:.3g} Pa/T² (τ_y = k_tau B²), {against} commercial fluids "
-            f"(k_tau ≈ {low:.0f}–{high:.0f} Pa/T², from {COMMERCIAL_SOURCE}).")
+        against = "about as strong as"
+    text = (f"**Fluid:** k_tau = {k_tau:.3g} Pa/T² (τ_y = k_tau B²), {against} a commercial "
+            f"fluid at {COMPARISON_INDUCTION_T:g} T (τ_y / B² = {commercial:.3g} Pa/T² there, "
+            f"from {COMMERCIAL_SOURCE}).")
     law = law_of_summary((summary or {}).get("law"))
     if law:
         c = study.si("damper")["clearance"]
