@@ -158,3 +158,11 @@ def test_all_fields_make_a_paraview_collection_of_every_position_and_current(tmp
         assert {k: v for k, v in _region_names(read).items() if k in IDS} == IDS
     manifest = (tmp_path / "cal" / "manifest.json").read_text()
     assert all(file in manifest for file, _ in listed) and "sweep.pvd" in manifest
+
+
+def test_all_fields_beyond_the_file_limit_are_refused_before_anything_runs(tmp_path, cli):
+    out = tmp_path / "cal"
+    status, _, err = cli(["calibrate", "--set", "outputs.fields=all", "--set",
+                          "sweep.positions=150", "--out", out])
+    assert status == 2 and "limits.max_field_files" in err and "GB" in err
+    assert len(err.strip().splitlines()) == 1 and not out.exists()

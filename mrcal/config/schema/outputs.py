@@ -18,6 +18,9 @@ BYTES_PER_ELEMENT = 400.0
 SECONDS_PER_ELEMENT = 9e-6
 # One recorded sample of a run-up is about 40 columns of 8 bytes
 BYTES_PER_SAMPLE = 320.0
+# One P2 triangle of a field VTU (A, nodal B, the cell arrays, compressed): 2.38 MB for the
+# default mesh's 22 500 triangles
+BYTES_PER_FIELD_ELEMENT = 106.0
 
 SECTIONS = {
     "outputs": {
@@ -42,6 +45,9 @@ SECTIONS = {
                              "(end time / record interval)", source="choice", check="positive"),
         "max_dpi": Param(1200, None, "highest figure resolution, dots per inch",
                          source="choice", check="positive"),
+        "max_field_files": Param(400, None, "most field files (VTU) of outputs.fields = 'all' "
+                                 "(positions x currents): about 1 GB on the default mesh",
+                                 source="choice", check="positive"),
     },
 }
 
@@ -97,3 +103,20 @@ def validate(study):
     dpi = study.si("outputs")["dpi"]
     if dpi > limits["max_dpi"]:
         _over(study, "max_dpi", dpi, limits["max_dpi"], f"{study.key('outputs', 'dpi')}: dpi")
+    if study.si("outputs")["fields"] == "all":
+        files = field_files(study)
+        if files > limits["max_field_files"]:
+            size = files * elements * BYTES_PER_FIELD_ELEMENT
+            _over(study, "max_field_files", files, limits["max_field_files"],
+                  f"{study.key('outputs', 'fields')} = 'all': field files (positions x "
+                  f"currents, about {size / 1e9:.3g} GB)")
+
+
+def field_files(study):
+    """Field files of ``outputs.fields = "all"``: every position of the larger sweep at every
+    current solved (the low currents too with saturating materials)."""
+    sweep = study.si("sweep")
+    currents = set(sweep["currents"])
+    if study.si("materials")["model"] != "linear":
+        currents |= set(sweep["low_currents"])
+    return max(sweep["positions"], sweep["quick_positions"]) * len(currents)
