@@ -11,6 +11,9 @@ Each function computes and returns a result object; nothing is written until tha
     cal.save("out/cal"); runs.save("out/sim")
     fig = runs.plot_overlay()                  # a matplotlib Figure; pyplot is never touched
 
+Every result has ``.plot()`` (a matplotlib Figure that shows itself inline in a notebook), a
+one-line ``repr`` and a notebook display (summary table and figure): mrcal.io.notebook.
+
 ``mrcal.run(study, out)`` is the whole chain with its report and resume; it writes as it goes.
 Parameter studies and the optimised schedule run on an executor (a process pool or Dask)::
 

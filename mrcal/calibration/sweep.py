@@ -8,8 +8,8 @@ mesh topology (geometry.mesher), so the system pattern and ordering are computed
 """
 
 import multiprocessing
-import queue
 import os
+import queue
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
@@ -212,9 +212,9 @@ def solve_chain(section, materials, spacing, eccentricities, currents, solver=fa
 _solved = None  # in a sweep's worker process: the queue that counts its solved positions
 
 
-def _count_in(queue):
+def _count_in(counter):
     global _solved
-    _solved = queue
+    _solved = counter
 
 
 def _chain_in_worker(args):

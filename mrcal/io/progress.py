@@ -59,18 +59,16 @@ class _Silent:
     def set_postfix_str(self, text):
         pass
 
-    def set_description_str(self, text):
-        pass
-
     def close(self):
         pass
 
 
-def bar(total, desc="", unit="it", unit_scale=False, initial=0, number_format=".3g", leave=False):
-    """A manual bar of ``total`` ``unit`` (e.g. simulated seconds), or a silent one."""
+def bar(total, desc="", unit="it", unit_scale=False, number_format=".3g"):
+    """A manual bar of ``total`` ``unit`` (e.g. simulated seconds, shown as ``number_format``),
+    or a silent one."""
     if not enabled():
         return _Silent()
-    return tqdm_class()(total=total, initial=initial, desc=desc, unit=unit, leave=leave,
-                   dynamic_ncols=True,
-                   bar_format=f"{{l_bar}}{{bar}}| {{n:{number_format}}}/{{total:{number_format}}}"
-                              " {unit} [{elapsed}<{remaining}{postfix}]")
+    count = f"{{n:{number_format}}}/{{total:{number_format}}}"
+    return tqdm_class()(total=total, desc=desc, unit=unit, leave=False, dynamic_ncols=True,
+                        bar_format=f"{{l_bar}}{{bar}}| {count} {{unit}} [{{elapsed}}<"
+                                   "{remaining}{postfix}]")
