@@ -349,6 +349,8 @@ def test_every_map_of_the_shipped_study_varies(tmp_path, profile):
     role = json.loads((result.folder / "study.json").read_text())["figure_case"]
     assert role == "high" and flat_maps(result.rows, role) == []
     assert "Every point gives the same" not in result.page.read_text()
+    assert repr(result).startswith("StudyResult(4 points, 0 failed, case high")
+    assert result._repr_mimebundle_()["image/png"]   # the Pareto plot, inline in a notebook
 
 
 def test_a_flat_map_is_found_and_stated_on_the_page(tmp_path):
