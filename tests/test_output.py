@@ -50,3 +50,28 @@ def test_files_get_the_mode_of_an_ordinary_file_not_the_0600_of_a_temporary(tmp_
     ordinary = tmp_path / "e.txt"
     ordinary.write_text("x")  # what open() gives under the current umask
     assert path.stat().st_mode & 0o777 == ordinary.stat().st_mode & 0o777
+
+
+@pytest.mark.parametrize("widgets", [True, False])
+def test_progress_in_a_kernel_is_tqdms_widget_or_nothing(monkeypatch, widgets):
+    # a library caller in Jupyter: the widget where ipywidgets can draw it, else no bar (a
+    # text bar on a cell's stderr is noise); the command line's choice always wins
+    import sys
+    import types
+
+    from mrcal.io import progress
+
+    shell = types.SimpleNamespace(config={"IPKernelApp": {}})
+    monkeypatch.setitem(sys.modules, "IPython", types.SimpleNamespace(get_ipython=lambda: shell))
+    monkeypatch.setitem(sys.modules, "ipywidgets", types.ModuleType("ipywidgets") if widgets
+                        else None)
+    monkeypatch.setattr(progress, "_enabled", None)
+    assert progress.enabled() is widgets
+    if widgets:
+        from tqdm.notebook import tqdm as widget
+        assert progress.tqdm_class() is widget
+    monkeypatch.setattr(progress, "_enabled", False)           # mrcal ... --quiet
+    assert not progress.enabled() and progress.bar(3).__class__.__name__ == "_Silent"
+    shell.config = {}                                         # a terminal IPython: no widget
+    monkeypatch.setattr(progress, "_enabled", None)
+    assert not progress.enabled()
