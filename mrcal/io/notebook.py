@@ -12,8 +12,6 @@ import base64
 import html
 import io
 
-from matplotlib.figure import Figure
-
 NOTEBOOK_DPI = 80  # inline figures: readable on a screen, a few tens of kB each
 
 
@@ -37,7 +35,9 @@ class _InlinePNG:
 def inline(fig):
     """``fig``, made to display itself inline in a notebook: IPython calls an object's
     ``_repr_png_``, given here to the instance, so the figure stays exactly a matplotlib
-    ``Figure``."""
+    ``Figure``. (matplotlib is imported here, not with the module: the command line's start
+    stays free of it.)"""
+    from matplotlib.figure import Figure
     if isinstance(fig, Figure) and not isinstance(getattr(fig, "_repr_png_", None), _InlinePNG):
         fig._repr_png_ = _InlinePNG(fig)
     return fig
