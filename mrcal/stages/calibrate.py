@@ -25,6 +25,7 @@ from mrcal.config.schema.drawing import check_sweepable
 from mrcal.config.schema.magnetics import geometry_of, materials_of, spacing_of, sweep_of
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
 
@@ -50,8 +51,8 @@ class CalibrateOptions:
     quick: bool = False
 
 
-@dataclasses.dataclass(frozen=True)
-class Calibration:
+@dataclasses.dataclass(frozen=True, repr=False)
+class Calibration(Displayed):
     """A finished calibration: the B(h, I) table, both fits and the solved positions.
 
     Attributes
@@ -131,9 +132,59 @@ class Calibration:
         from mrcal.report.calibration_figures import calibration_figures
         return calibration_figures(self)
 
+    def plot(self):
+        """The mean film induction against film thickness with the fit (paper fig. 9), a
+        matplotlib Figure; with saturating materials both fits and the linear range."""
+        from mrcal.report.calibration_figures import figure_fit, figure_fit_both
+        return inline(figure_fit(self.table, self.fit) if self.is_linear
+                      else figure_fit_both(self))
+
+    def _headline(self):
+        model = "linear" if self.is_linear else "saturating"
+        return (f"X1={self.X1:.4g} A/T, X2={self.X2:.4g} A/(T m), {model} materials, "
+                f"{len(set(self.table['film_thickness_m']))} films x "
+                f"{len(set(self.table['current_A']))} currents, {self.time_s:.1f} s")
+
+    def _summary_rows(self):
+        rows = [("X1 (fit)", self.X1, "A/T"), ("X2 (fit)", self.X2, "A/(T m)"),
+                ("X1 (paper)", PAPER_X1, "A/T"), ("X2 (paper)", PAPER_X2, "A/(T m)"),
+                ("film thicknesses", len(set(self.table["film_thickness_m"])), ""),
+                ("currents", len(set(self.table["current_A"])), ""),
+                ("wall time", self.time_s, "s")]
+        if not self.is_linear:
+            rows.append(("largest |B| in the steel", float(max(self.table["B_peak_steel_T"])),
+                         "T"))
+        return rows
+
+    def write_field(self, path, position, current):
+        """Write the field of ``position`` (a solved PositionResult) at ``current`` (A) as a
+        VTU for ParaView (fem.export.write_field_vtu: A, B nodal and per cell, J, the material
+        and nu, the region and material names)."""
+        from fem.export import write_field_vtu
+        path = write_field_vtu(path, position.mesh, position.field(current), self.materials,
+                               self.section.current_density_per_ampere)
+        record_written(path)
+        return path
+
+    def write_all_fields(self, folder):
+        """Every solved position at every current of the table, in ``folder/fields/``, and
+        their ParaView collection ``fields/sweep.pvd`` (``outputs.fields = "all"``)."""
+        from fem.export import write_pvd
+
+        (folder / "fields").mkdir(exist_ok=True)
+        entries = []
+        for k, position in enumerate(self.positions):
+            for current in np.unique(self.table["current_A"]):
+                name = f"field_e{k:02d}_{current:g}A.vtu"
+                self.write_field(folder / "fields" / name, position, current)
+                entries.append((name, f"eccentricity {position.eccentricity * 1e3:.4g} mm, "
+                                      f"{current:g} A"))
+        path = write_pvd(folder / "fields" / "sweep.pvd", entries)
+        record_written(path)
+        return path
+
     def save(self, folder, argv=("calibrate",)):
         """Write every file of ``mrcal calibrate`` into ``folder`` (made if missing)."""
-        from fem.export import write_field_vtu
         from mrcal.report.calibration_figures import CONCENTRIC_CURRENT, ECCENTRIC_CURRENT
 
         first, last = self.positions[0], self.positions[-1]
@@ -144,8 +195,9 @@ class Calibration:
             write_csv(folder / "fit_residuals.csv", self.residuals())
             for name, position, current in (("field_concentric_1A.vtu", first, CONCENTRIC_CURRENT),
                                             ("field_eccentric_2A.vtu", last, ECCENTRIC_CURRENT)):
-                record_written(write_field_vtu(folder / name, position.mesh,
-                                               position.field(current)))
+                self.write_field(folder / name, position, current)
+            if outputs["fields"] == "all":
+                self.write_all_fields(folder)
             if outputs["figures"]:
                 for name, fig in self.figures().items():
                     save_figure(fig, folder / name, dpi=outputs["dpi"])

@@ -28,6 +28,7 @@ from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_cases, build_la
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
+from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
 from mrcal.stages.coil_drive import (coil_response, drive_summary, peaks_side_by_side,
@@ -53,8 +54,8 @@ class SimulateOptions:
     quick: bool = False
 
 
-@dataclasses.dataclass(frozen=True)
-class RunUpCase:
+@dataclasses.dataclass(frozen=True, repr=False)
+class RunUpCase(Displayed):
     """One run-up: its output columns (SI, units in the names) and its summary.
 
     Attributes
@@ -85,9 +86,21 @@ class RunUpCase:
             raise KeyError(f"{name}: no such column; columns are {', '.join(self.columns)}") \
                 from None
 
+    def plot(self):
+        """Orbit radius and transmitted force of this case against speed, a Figure."""
+        from mrcal.report.runup_figures import figure_overlay
+        return inline(figure_overlay({self.name: self.columns},
+                                     {"forward_rad_per_s": [], "backward_rad_per_s": []}))
 
-@dataclasses.dataclass(frozen=True)
-class RunUps(Mapping):
+    def _headline(self):
+        return f"{self.name!r}, " + _peaks(self.summary)
+
+    def _summary_rows(self):
+        return _peak_rows(self.name, self.summary)
+
+
+@dataclasses.dataclass(frozen=True, repr=False)
+class RunUps(Displayed, Mapping):
     """The run-ups of a study, by case name, with the summary of all of them.
 
     ``runs["1A"]`` is a :class:`RunUpCase`; ``runs.summary`` is the content of summary.json.
@@ -113,14 +126,32 @@ class RunUps(Mapping):
         return {name: case.columns for name, case in self.cases.items()}
 
     def figures(self):
-        """``{file name: Figure}``: the paper's figures 11, 13-18 and the overlay."""
+        """``{file name: Figure}``: the paper's figures 10 (the rotor), 11, 13-18 and the
+        overlay."""
         from mrcal.report.runup_figures import runup_figures
-        return runup_figures(self.columns, self.summary["critical_speeds"])
+        return {**runup_figures(self.columns, self.summary["critical_speeds"]),
+                "fig10_rotor.png": self.rotor_figure()}
+
+    def rotor_figure(self):
+        """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
+        from mrcal.stages.campbell import rotor_figure
+        return rotor_figure(self.study)
 
     def plot_overlay(self):
         """Orbit radius and transmitted force of every case against speed, as a Figure."""
         from mrcal.report.runup_figures import figure_overlay
-        return figure_overlay(self.columns, self.summary["critical_speeds"])
+        return inline(figure_overlay(self.columns, self.summary["critical_speeds"]))
+
+    def plot(self):
+        """Orbit radius and transmitted force of every case against speed, a Figure (same as
+        :meth:`plot_overlay`)."""
+        return self.plot_overlay()
+
+    def _headline(self):
+        return "; ".join(f"{name}: {_peaks(case.summary)}" for name, case in self.items())
+
+    def _summary_rows(self):
+        return [row for name, case in self.items() for row in _peak_rows(name, case.summary)]
 
     def save(self, folder, argv=("simulate",)):
         """Write every file of ``mrcal simulate`` into ``folder`` (made if missing)."""
@@ -141,6 +172,21 @@ class RunUps(Mapping):
                     figures["coil_current.png"] = figure_coil(self.coil)
                 for name, fig in figures.items():
                     save_figure(fig, folder / name, dpi=int(outputs_section["dpi"]))
+
+
+def _peaks(summary):
+    if "peak_amplitude_m" not in summary:
+        return "no samples"
+    return (f"peak orbit {summary['peak_amplitude_m'] * 1e6:.1f} µm at "
+            f"{summary['peak_amplitude_speed_rad_per_s']:.1f} rad/s, peak force "
+            f"{summary['peak_transmitted_force_N']:.1f} N")
+
+
+def _peak_rows(name, summary):
+    return [(f"{name}: peak orbit radius", summary.get("peak_amplitude_m", float("nan")) * 1e6,
+             "µm"),
+            (f"{name}: at speed", summary.get("peak_amplitude_speed_rad_per_s"), "rad/s"),
+            (f"{name}: peak transmitted force", summary.get("peak_transmitted_force_N"), "N")]
 
 
 class RunStopped(RuntimeError):
