@@ -9,17 +9,45 @@ import numpy as np
 import pytest
 
 from dynamics import FilmContactError, LinearDamper, damper_example, rotor_example
+from dynamics.film.law import TabulatedLaw
 from dynamics.film.rheology import BilinearBingham, Bingham, compiled_nu
+from dynamics.film.yield_stress import mrf_132dg
 from dynamics.rotor.profiles import ConstantCurrent, SineRamp
 from dynamics.rotor.runup import RunUp, jacobian, rhs
 
 
 class GenericBilinear(BilinearBingham):
-    """The bilinear film through its array methods: a subclass has no compiled kernel."""
+    """The bilinear film through its array methods: it declines the compiled form."""
+
+    def compiled(self):
+        return None
 
 
 class GenericBingham(Bingham):
     """The Bingham film through its array methods."""
+
+    def compiled(self):
+        return None
+
+
+class ChangedBingham(Bingham):
+    """A subclass that changes a method the kernel replaces: no compiled form, by itself."""
+
+    def film_load(self, *args):
+        return 2 * super().film_load(*args)
+
+
+@dataclasses.dataclass(frozen=True)
+class Delegate:
+    """A law (``B``) or yield stress (``tau_y``) without a compiled form: the generic path."""
+
+    law: object
+
+    def B(self, h, current):
+        return self.law.B(h, current)
+
+    def tau_y(self, b):
+        return self.law.tau_y(b)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,6 +76,37 @@ def states(n, clearance, seed=5):
 def test_only_the_builtin_rheologies_are_compiled():
     assert compiled_nu(Bingham()) == 0.0 and compiled_nu(BilinearBingham(100.0)) == 0.01
     assert compiled_nu(GenericBilinear()) is None
+    assert compiled_nu(ChangedBingham()) is None        # the kernel would ignore the change
+    assert compiled_nu(object()) is None                 # no compiled() at all
+
+
+def saturating_table(currents, films=np.linspace(0.25e-3, 4.75e-3, 19)):
+    """A TabulatedLaw of an analytic saturating circuit, I / B = X1 (1 + (I / I_k)^2)^(1/2) +
+    X2 h (tests/test_nonlinear_calibration.py), at the given swept currents (A)."""
+    x1, x2, b_sat = 0.33, 500.0, 0.5
+    b = currents[:, None] / (x1 * np.sqrt(1 + (currents[:, None] / (b_sat * x1)) ** 2)
+                             + x2 * films[None, :])
+    return TabulatedLaw(films, currents, b, 1.0 / (x1 + x2 * films))
+
+
+def test_the_tabulated_laws_run_in_the_kernel_as_on_the_generic_path():
+    law = saturating_table(np.array([0.01, 0.03, 0.1, 0.25, 0.5, 1.0, 1.5, 2.0]))
+    for rheology in (Bingham(), BilinearBingham(1e3)):
+        d = dataclasses.replace(damper_example(law=law), rheology=rheology,
+                                yield_stress=mrf_132dg())
+        assert d.generic_path is None and d._kernel_arguments() is not None
+        g = dataclasses.replace(d, law=Delegate(law), yield_stress=Delegate(d.yield_stress))
+        assert "induction law Delegate" in g.generic_path
+        assert "yield-stress law Delegate" in g.generic_path
+        s = states(200, d.clearance)
+        # every current band: zero, below the first swept current, inside, beyond the largest
+        s = s[:4] + (np.resize([0.0, 0.004, 0.04, 0.7, 2.6], s[4].size),)
+        got, ref = np.array(d.force(*s)), np.array(g.force(*s))
+        # the same interpolants, evaluated per node in the kernel and by numpy over arrays:
+        # rounding only, amplified near contact as for the paper law (measured 4e-13)
+        scale = np.maximum(np.hypot(*ref), 1e-12)
+        assert np.max(np.hypot(*(got - ref)) / scale) < 1e-9
+        assert np.any(np.hypot(*ref) > 1.0)     # the films carry load: the check is not void
 
 
 @pytest.mark.parametrize("rheology, generic", [(Bingham(), GenericBingham()),

@@ -13,7 +13,7 @@ import hashlib
 from pathlib import Path
 
 HERE = Path(__file__).parent
-COMPILED_MODULES = ("bingham", "quadrature", "kernel")   # every module with cache=True jits
+COMPILED_MODULES = ("bingham", "quadrature", "compiled_laws", "kernel")   # every module with cache=True jits
 STAMP = "compiled_sources.sha256"
 
 

@@ -49,12 +49,13 @@ the cavitation and yield edges are located on NEAR_SAMPLES times more samples. W
 error was 3.7e-4 at 0.95 c, 8.5e-2 at 0.99 c and 1.7 at 0.999 c (Bingham; bilinear 9.1e-5,
 4.5e-2, 0.82). The onset-mapped rule is not used there: it errs by 2.5e-4 ... 9e-2 above 0.9 c.
 
-Implementation: for the built-in rheologies (:func:`dynamics.film.rheology.compiled_nu`) with the
-:class:`InductionLaw`, the force is the compiled kernel :func:`dynamics.film.kernel.mr_force`, one
-loop per state (measured 13-15 us a state for Bingham, 19 us for the bilinear film, kappa 1e3,
+Implementation: when the rheology, the induction law and the yield-stress law each have a
+compiled form (their ``compiled()`` methods, :mod:`dynamics.film.compiled_laws`: the built-in
+rheologies, the paper's and the tabulated law, the quadratic and the tabulated yield stress), the
+force is the compiled kernel :func:`dynamics.film.kernel.mr_force`, one loop per state (measured 13-15 us a state for Bingham, 19 us for the bilinear film, kappa 1e3,
 with its onset-mapped rule, 44 us with the ladders it replaced, on a shared 2-core machine:
 benchmarks/bench_damper.py). Any other rheology or law (a new Python class) takes the generic
-path: the same compiled quadrature (``quadrature.panel_nodes``, ``quadrature.onset_rule``)
+path (:attr:`ShortMRDamper.generic_path` says why, naming the object): the same compiled quadrature (``quadrature.panel_nodes``, ``quadrature.onset_rule``)
 places the panels, the same false-position steps (``quadrature.illinois_steps``) refine the
 roots, and the rheology's own array methods give the drops, margins and loads, on all states at
 once.
@@ -67,7 +68,7 @@ import numpy as np
 
 from dynamics.film import kernel, quadrature
 from dynamics.errors import DynamicsError, FilmContactError
-from dynamics.film.law import InductionLaw, PaperLaw
+from dynamics.film.law import InductionLaw
 from dynamics.film.rheology import BilinearBingham, Bingham, compiled_nu
 from dynamics.film.yield_stress import QuadraticYieldStress
 
@@ -169,21 +170,39 @@ class ShortMRDamper:
         object.__setattr__(self, "_rules", (rule, samples, self._compiled_parameters()))
 
     def _compiled_parameters(self):
-        """The kernel's parameter vector (``kernel.MR_*``), or None without a compiled kernel."""
-        nu = compiled_nu(self.rheology)
-        quadratic = type(self.yield_stress) is QuadraticYieldStress
-        # the kernel knows the paper form of the law and tau_y = k_tau B^2
-        if nu is None or type(self.law) is not PaperLaw or not quadratic:
+        """The kernel's parameter vector (``kernel.MR_*``, then the laws' vectors), or None
+        without a compiled kernel (see :attr:`generic_path`)."""
+        nu, law, stress = self._compiled_parts()
+        if nu is None or law is None or stress is None:
             return None
         p = np.empty(kernel.MR_SIZE)
         p[[kernel.MR_RADIUS, kernel.MR_LENGTH, kernel.MR_CLEARANCE, kernel.MR_VISCOSITY,
-           kernel.MR_K_TAU, kernel.MR_X1, kernel.MR_X2, kernel.MR_P_AMBIENT,
-           kernel.MR_P_CAVITATION, kernel.MR_NU, kernel.MR_YIELD_LAYER,
+           kernel.MR_LAW_KIND, kernel.MR_LAW_AT, kernel.MR_STRESS_KIND, kernel.MR_STRESS_AT,
+           kernel.MR_P_AMBIENT, kernel.MR_P_CAVITATION, kernel.MR_NU, kernel.MR_YIELD_LAYER,
            kernel.MR_ONSET_RULE]] = (
-            self.radius, self.length, self.clearance, self.viscosity, self.yield_stress.k_tau,
-            self.law.X1, self.law.X2, self.p_ambient, self.p_cavitation, nu,
-            float(self._yield_layer), float(self._onset_rule))
-        return p
+            self.radius, self.length, self.clearance, self.viscosity, law.kind,
+            kernel.MR_SIZE, stress.kind, kernel.MR_SIZE + law.data.size, self.p_ambient,
+            self.p_cavitation, nu, float(self._yield_layer), float(self._onset_rule))
+        return np.concatenate((p, law.data, stress.data))
+
+    def _compiled_parts(self):
+        """The compiled forms of the rheology (nu), the induction law and the yield-stress law
+        (their ``compiled()``, None where an object has none)."""
+        def form(obj):
+            method = getattr(obj, "compiled", None)
+            return method() if callable(method) else None
+        return compiled_nu(self.rheology), form(self.law), form(self.yield_stress)
+
+    @property
+    def generic_path(self):
+        """None when the force is computed in the compiled kernel; else why not, naming the
+        object without a compiled form (a rheology, induction law or yield-stress law)."""
+        parts = zip(("rheology", "induction law", "yield-stress law"),
+                    (self.rheology, self.law, self.yield_stress), self._compiled_parts())
+        missing = [f"the {role} {obj!r}" for role, obj, form in parts if form is None]
+        if not missing:
+            return None
+        return f"{' and '.join(missing)} {'has' if len(missing) == 1 else 'have'} no compiled form"
 
     def _kernel_arguments(self):
         """(parameters, (t, wt, samples far from, near contact)) for

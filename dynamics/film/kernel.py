@@ -1,7 +1,8 @@
 """The compiled (numba) kernel of the short MR damper force and of the rigid-rotor right-hand side.
 
 This is THE implementation of the film force for the built-in rheologies (the Bingham family of
-:mod:`dynamics.film.rheology` with the induction law B = I / (X1 + X2 h)): per state it samples
+:mod:`dynamics.film.rheology`) with any induction and yield-stress law that has a compiled form
+(:mod:`dynamics.film.compiled_laws`: the paper's and the tabulated ones): per state it samples
 the film to place the panels (:mod:`dynamics.film.quadrature`: graded ladders, or for a film with
 a yield layer below NEAR_CONTACT at the default nodes the onset-mapped rule, whose roots it
 refines with the compiled node functions), then sums the closed-form axial load
@@ -24,6 +25,7 @@ then re-checks the state to raise the error with its message.
 import numba
 import numpy as np
 
+from dynamics.film import compiled_laws
 from dynamics.film.bingham import centre_drop_node, film_load_node
 from dynamics.film.quadrature import (B_SIZE, B_X, BRACKETS, MAX_EDGES, ONSET_ITERATIONS,
                                       ONSET_MAX_NODES, illinois_step, needs_value,
@@ -35,8 +37,11 @@ THIN_PANELS = 3       # geometric panels per side of the thinnest film
 NEAR_SAMPLES = 4      # times more samples for the edges near contact: 2.3e-4 -> 6.5e-6 (bilinear)
 
 # indices of the damper parameter vector
-(MR_RADIUS, MR_LENGTH, MR_CLEARANCE, MR_VISCOSITY, MR_K_TAU, MR_X1, MR_X2, MR_P_AMBIENT,
- MR_P_CAVITATION, MR_NU, MR_YIELD_LAYER, MR_ONSET_RULE, MR_SIZE) = range(13)
+(MR_RADIUS, MR_LENGTH, MR_CLEARANCE, MR_VISCOSITY, MR_LAW_KIND, MR_LAW_AT, MR_STRESS_KIND,
+ MR_STRESS_AT, MR_P_AMBIENT, MR_P_CAVITATION, MR_NU, MR_YIELD_LAYER, MR_ONSET_RULE,
+ MR_SIZE) = range(14)
+# the law's and the yield stress's vectors (dynamics.film.compiled_laws) follow MR_SIZE, at
+# p[MR_LAW_AT] and p[MR_STRESS_AT]
 
 # kinds of support damper in the rotor kernel
 NO_DAMPER, MR_DAMPER, LINEAR_DAMPER = 0, 1, 2
@@ -47,13 +52,21 @@ _jit = numba.njit(cache=True, nogil=True, error_model="numpy")   # IEEE division
 
 
 @_jit
-def film_node(p, cos, sin, y, z, vy, vz, current):
+def law_curve(p, current):
+    """The induction law's interpolant at ``current`` (A), once per state
+    (:func:`compiled_laws.law_curve`; empty for the paper law)."""
+    return compiled_laws.law_curve(p, int(p[MR_LAW_AT]), int(p[MR_LAW_KIND]), current)
+
+
+@_jit
+def film_node(p, curve, cos, sin, y, z, vy, vz, current):
     """Plug gradient a = 2 tau_y / h (Pa/m), k = 12 eta |hdot| / h^3 (Pa/m^2) and hdot (m/s) at
-    the angle of (cos, sin): h = c - y cos - z sin, hdot = -vy cos - vz sin, tau_y = k_tau B^2."""
+    the angle of (cos, sin): h = c - y cos - z sin, hdot = -vy cos - vz sin, tau_y(B(h, I)) by
+    the damper's laws (``curve``: :func:`law_curve` at this current)."""
     h = p[MR_CLEARANCE] - y * cos - z * sin
     hdot = -vy * cos - vz * sin
-    b = current / (p[MR_X1] + p[MR_X2] * h)
-    tau_y = p[MR_K_TAU] * b * b
+    b = compiled_laws.induction(p, int(p[MR_LAW_AT]), int(p[MR_LAW_KIND]), curve, h, current)
+    tau_y = compiled_laws.yield_stress(p, int(p[MR_STRESS_AT]), int(p[MR_STRESS_KIND]), b)
     return 2 * tau_y / h, (12 * p[MR_VISCOSITY]) * abs(hdot) / (h * h * h), hdot
 
 
@@ -90,6 +103,7 @@ def mr_force(p, t, wt, samples_far, samples_near, y, z, vy, vz, current):
     thin_film = eccentricity > NEAR_CONTACT * p[MR_CLEARANCE]
     if layer and p[MR_ONSET_RULE] != 0 and not thin_film:
         return mr_force_onset(p, samples_far, y, z, vy, vz, current)
+    curve = law_curve(p, current)
     samples = samples_near if thin_film else samples_far
     psi = np.arctan2(vz, vy) + np.pi / 2          # start of the suction arc
     n_samples = samples.size
@@ -98,7 +112,7 @@ def mr_force(p, t, wt, samples_far, samples_near, y, z, vy, vz, current):
     unyielded = np.empty(n_samples if layer else 0)
     for j in range(n_samples):
         phi = psi + samples[j]
-        a, k, _ = film_node(p, np.cos(phi), np.sin(phi), y, z, vy, vz, current)
+        a, k, _ = film_node(p, curve, np.cos(phi), np.sin(phi), y, z, vy, vz, current)
         if j < n_suction:
             excess[j] = centre_drop_node(a, k, half, nu)[0] - drop_cav
         if layer:
@@ -111,31 +125,31 @@ def mr_force(p, t, wt, samples_far, samples_near, y, z, vy, vz, current):
     for j in range(count - 1):
         width = edges[j + 1] - edges[j]
         for i in range(t.size):
-            fc, fs = _node_load(p, (edges[j] + width * t[i]) + psi, width * wt[i], y, z, vy,
-                                vz, current)
+            fc, fs = _node_load(p, curve, (edges[j] + width * t[i]) + psi, width * wt[i], y,
+                                z, vy, vz, current)
             sum_cos += fc
             sum_sin += fs
     return -p[MR_RADIUS] * sum_cos, -p[MR_RADIUS] * sum_sin
 
 
 @_jit
-def _node_load(p, theta, weight, y, z, vy, vz, current):
+def _node_load(p, curve, theta, weight, y, z, vy, vz, current):
     """One quadrature node's share of the film load at angle theta (rad) with its weight (rad):
     (load cos theta, load sin theta), N/m before the factor -R."""
     half, drop_cav, nu = p[MR_LENGTH] / 2, p[MR_P_AMBIENT] - p[MR_P_CAVITATION], p[MR_NU]
     cos, sin = np.cos(theta), np.sin(theta)
-    a, k, hdot = film_node(p, cos, sin, y, z, vy, vz, current)
+    a, k, hdot = film_node(p, curve, cos, sin, y, z, vy, vz, current)
     load = weight * film_load_node(a, k, np.sign(hdot), half, drop_cav, nu)
     return load * cos, load * sin
 
 
 @_jit
-def _signed_root_function(p, row, theta, y, z, vy, vz, current):
+def _signed_root_function(p, curve, row, theta, y, z, vy, vz, current):
     """The function whose sign change ``row`` of the onset brackets is, at angle theta (rad):
     centre suction minus (p_A - p_cav) (cavitation edges, rows 0, 1), Pa, or minus the yield
     margin nu a - k L/2 (yield onsets), Pa/m."""
     half, nu = p[MR_LENGTH] / 2, p[MR_NU]
-    a, k, _ = film_node(p, np.cos(theta), np.sin(theta), y, z, vy, vz, current)
+    a, k, _ = film_node(p, curve, np.cos(theta), np.sin(theta), y, z, vy, vz, current)
     if row < 2:
         return centre_drop_node(a, k, half, nu)[0] - (p[MR_P_AMBIENT] - p[MR_P_CAVITATION])
     return -(nu * a - k * half)
@@ -148,13 +162,14 @@ def mr_force_onset(p, samples, y, z, vy, vz, current):
     then one sum over the rule's nodes."""
     half, drop_cav, nu = p[MR_LENGTH] / 2, p[MR_P_AMBIENT] - p[MR_P_CAVITATION], p[MR_NU]
     psi = np.arctan2(vz, vy) + np.pi / 2          # start of the suction arc
+    curve = law_curve(p, current)
     n_samples = samples.size
     n_suction = n_samples // 2 + 1
     excess = np.empty(n_suction)
     unyielded = np.empty(n_samples)
     for j in range(n_samples):
         phi = psi + samples[j]
-        a, k, _ = film_node(p, np.cos(phi), np.sin(phi), y, z, vy, vz, current)
+        a, k, _ = film_node(p, curve, np.cos(phi), np.sin(phi), y, z, vy, vz, current)
         if j < n_suction:
             excess[j] = centre_drop_node(a, k, half, nu)[0] - drop_cav
         unyielded[j] = nu * a - k * half
@@ -163,15 +178,15 @@ def mr_force_onset(p, samples, y, z, vy, vz, current):
     for _ in range(ONSET_ITERATIONS):
         for row in range(BRACKETS):
             if needs_value(brackets, row):
-                fx = _signed_root_function(p, row, psi + brackets[row, B_X], y, z, vy, vz,
-                                           current)
+                fx = _signed_root_function(p, curve, row, psi + brackets[row, B_X], y, z, vy,
+                                           vz, current)
                 illinois_step(brackets, row, fx)
     nodes, weights = np.empty(ONSET_MAX_NODES), np.empty(ONSET_MAX_NODES)
     count = onset_nodes(brackets, np.arctan2(z, y) - psi, eccentricity_ratio(p, y, z), nodes,
                         weights)
     sum_cos, sum_sin = 0.0, 0.0
     for i in range(count):
-        fc, fs = _node_load(p, nodes[i] + psi, weights[i], y, z, vy, vz, current)
+        fc, fs = _node_load(p, curve, nodes[i] + psi, weights[i], y, z, vy, vz, current)
         sum_cos += fc
         sum_sin += fs
     return -p[MR_RADIUS] * sum_cos, -p[MR_RADIUS] * sum_sin

@@ -19,12 +19,12 @@ top-level X1, X2.
 import json
 import math
 import pathlib
-import threading
 from dataclasses import dataclass
 
 import numpy as np
 
 from dynamics.errors import DynamicsError
+from dynamics.film.compiled_laws import LAW_PAPER, LAW_TABLE, CompiledForm
 
 PAPER_X1 = 0.3431
 """The paper's X1, A/T (its fit after eq. 19): the one source of this constant in mrcal."""
@@ -78,6 +78,13 @@ class InductionLaw:
     def induction(self, h, current):
         """Alias of ``B(h, current)``: mean film induction, T."""
         return self.B(h, current)
+
+    def compiled(self):
+        """How the damper kernel evaluates this law (a
+        :class:`~dynamics.film.compiled_laws.CompiledForm`), or None: a law without a compiled
+        form runs on the damper's generic path. A subclass that changes ``B`` must return None
+        or its own form (the built-in ones do so when ``B`` is overridden)."""
+        return None
 
     @staticmethod
     def paper():
@@ -158,6 +165,12 @@ class PaperLaw(InductionLaw):
         """
         return np.asarray(current, dtype=float) / (self.X1 + self.X2 * np.asarray(h, dtype=float))
 
+    def compiled(self):
+        """The kernel's form (LAW_PAPER: X1, X2), or None for a subclass that changes ``B``."""
+        if type(self).B is not PaperLaw.B:
+            return None
+        return CompiledForm(LAW_PAPER, np.array([self.X1, self.X2], dtype=float))
+
     def summary(self):
         """JSON-ready description: the constants (SI, units in the keys); no ``kind`` key,
         so the summaries written before the tabulated law existed read the same."""
@@ -210,9 +223,7 @@ def _hermite(x, y, d, t, cols=None):
     return h00 * y0 + h10 * dx * d0 + h01 * y1 + h11 * dx * d1
 
 
-CACHED_CURRENT_SETS = 16  # sets of currents whose curves in h are kept (a few kB each)
-_CACHE_LOCK = threading.Lock()
-MONOTONE_CHECK_POINTS = 64  # per axis: the construction check of monotonicity on a fine grid
+MONOTONE_CHECK_POINTS = 16  # per current interval: the check that the films stay ordered
 
 
 class TabulatedLaw(InductionLaw):
@@ -222,18 +233,23 @@ class TabulatedLaw(InductionLaw):
     currents. The table has a row at I -> 0, the linear solve with the initial permeabilities
     (B / I there, T/A), which sets the slope at I = 0, so the linear model's B = I / (X1 + X2 h)
     is exact at low current. Beyond the largest swept current B continues along its tangent
-    there (the differential permeance of the saturated circuit). B is odd in I (the sign of I
-    is the sign of B).
+    there (the differential permeance of the saturated circuit), every film by the same
+    relative slope, the least of theirs at that current, so that they stay ordered. B is odd in
+    I (the sign of I is the sign of B).
 
-    Then in h, at that current, a PCHIP of the reluctance-like R = I / B (A/T), nearly linear
-    in h (exactly so in the paper's form). Outside the swept films R continues along its
-    tangent at the nearest end: the paper's form B = I / (X1' + X2' h) fitted to the edge (a
-    run-up film can leave the swept range near contact); R must stay positive down to h = 0,
-    which the constructor checks.
+    Then in h, at that current, the reluctance-like R = I / B (A/T), linear between the film
+    nodes (exactly linear in h in the paper's form). Outside the swept films R continues along
+    its end segment: the paper's form B = I / (X1' + X2' h) through the two edge films (a run-up
+    film can leave the swept range near contact); R must stay positive down to h = 0, which the
+    constructor checks.
 
-    PCHIP keeps monotone data monotone along I (B rises) and along h (R rises); the mixed
-    tensor product is checked on a fine grid at construction (B decreasing in h, increasing in
-    I), so a law that exists is monotone over the whole table and beyond it.
+    Why this scheme: it keeps a monotone table monotone without a check on a grid. B(h, I) is
+    1 / ((1 - s) / B_j(I) + s / B_j+1(I)) between the films j, j+1, so it rises with I wherever
+    every film's PCHIP does, which PCHIP guarantees for rising data; it falls with h wherever the
+    films' curves B_j(I) stay ordered, which the constructor checks between the currents (a
+    cubic in h, as before, could overshoot between films, and the mixed product had to be
+    checked on a fine grid, which refused valid coarse tables). The kernel evaluates the same
+    interpolant (:mod:`dynamics.film.compiled_laws`).
 
     Parameters
     ----------
@@ -261,8 +277,13 @@ class TabulatedLaw(InductionLaw):
         # at I = 0 the slope is the linear limit (initial permeabilities), kept within
         # PCHIP's monotone bound of 3 x the first secant
         self._db[0] = np.minimum(p0, 3.0 * b[0] / i[0])
+        # beyond the largest current every film's B grows by one relative slope, the least of
+        # the films' there: the films stay ordered (their own end tangents would cross)
+        top = self._i_nodes[-1]
+        growth = max(float(np.min(self._db[-1] * top / self._b[-1])), 0.0)
+        self._beyond = growth * self._b[-1] / top                    # dB/dI beyond, T/A
         self._check_extrapolation()
-        self._check_monotone()
+        self._check_ordered()
 
     # -- checks
 
@@ -289,18 +310,23 @@ class TabulatedLaw(InductionLaw):
 
     def _check_extrapolation(self):
         i = np.concatenate((self._i_nodes, [1.5 * self._i_nodes[-1]]))
-        r, dr = self._reluctance_curves(i)
-        if np.any(r[0] - dr[0] * self.film_thickness[0] <= 0):
-            raise DynamicsError("tabulated_law", "the edge tangent of I/B reaches zero before "
+        r = self._reluctance_curves(i)
+        h = self.film_thickness
+        if np.any(r[:, 0] - (r[:, 1] - r[:, 0]) / (h[1] - h[0]) * h[0] <= 0):
+            raise DynamicsError("tabulated_law", "the edge segment of I/B reaches zero before "
                                 "h = 0: the table cannot be extended to thin films")
 
-    def _check_monotone(self):
-        h = np.linspace(0.0, self.film_thickness[-1] * 1.1, MONOTONE_CHECK_POINTS)
-        i = np.linspace(0.0, self.current[-1] * 1.1, MONOTONE_CHECK_POINTS)[1:]
-        b = self.B(h[None, :], i[:, None])
-        if np.any(np.diff(b, axis=1) >= 0) or np.any(np.diff(b, axis=0) <= 0):
-            raise DynamicsError("tabulated_law", "the interpolated B(h, I) is not monotone "
-                                "(decreasing in h, increasing in I); the table is too coarse")
+    def _check_ordered(self):
+        """B_j(I) > B_j+1(I) between the currents too: then B falls with h everywhere (the
+        table's own rows are checked by _check_table)."""
+        s = np.linspace(0.0, 1.0, MONOTONE_CHECK_POINTS + 1)[1:-1]
+        nodes = self._i_nodes
+        inner = (nodes[:-1, None] + np.diff(nodes)[:, None] * s).ravel()
+        beyond = nodes[-1] * np.array([1.5, 2.0])
+        if np.any(np.diff(self._films_at(np.concatenate((inner, beyond))), axis=1) >= 0):
+            raise DynamicsError("tabulated_law", "the interpolated B(h, I) is not monotone: "
+                                "the curves B(I) of two neighbouring films cross between the "
+                                "swept currents")
 
     # -- evaluation
 
@@ -308,30 +334,15 @@ class TabulatedLaw(InductionLaw):
         """B at every film node for the currents ``magnitude`` >= 0, shape (U,): (U, n_h), T."""
         top = self._i_nodes[-1]
         inside = _hermite(self._i_nodes, self._b, self._db, np.minimum(magnitude, top))
-        beyond = self._b[-1] + self._db[-1] * (magnitude - top)[:, None]  # the end tangent
+        beyond = self._b[-1] + self._beyond * (magnitude - top)[:, None]
         return np.where((magnitude > top)[:, None], beyond, inside)
 
     def _reluctance_curves(self, magnitude):
-        """I / B at the film nodes for each current (A/T) and its PCHIP slopes in h: both
-        (n_h, U); at I = 0 the linear limit 1 / (B / I)."""
+        """I / B at the film nodes for each current, (U, n_h), A/T; at I = 0 the limit
+        1 / (dB/dI at 0)."""
         b = self._films_at(magnitude)
         with np.errstate(divide="ignore", invalid="ignore"):
-            r = np.where(magnitude[:, None] > 0, magnitude[:, None] / b,
-                         1.0 / self.linear_permeance).T
-        return r, _pchip_slopes(self.film_thickness, r)
-
-    def _curves_cached(self, magnitude):
-        """_reluctance_curves, remembered for the last few sets of currents (a run-up at
-        constant current asks for the same one at every step)."""
-        key = magnitude.tobytes()
-        with _CACHE_LOCK:    # the run-up's outputs evaluate blocks of samples in threads
-            cache = self.__dict__.setdefault("_cache", {})
-            curves = cache.get(key)
-            if curves is None:
-                if len(cache) >= CACHED_CURRENT_SETS:
-                    cache.pop(next(iter(cache)))
-                curves = cache[key] = self._reluctance_curves(magnitude)
-        return curves
+            return np.where(magnitude[:, None] > 0, magnitude[:, None] / b, 1.0 / self._db[0])
 
     def B(self, h, current):
         """Mean induction in the film, T.
@@ -353,14 +364,23 @@ class TabulatedLaw(InductionLaw):
         shape, h, current = h.shape, h.ravel(), current.ravel()
         # the run-up asks for a few currents at many films: interpolate in I once per current
         magnitude, which = np.unique(np.abs(current), return_inverse=True)
-        r, dr = self._curves_cached(magnitude)
+        r = self._reluctance_curves(magnitude)
         x = self.film_thickness
-        reluctance = _hermite(x, r, dr, np.clip(h, x[0], x[-1]), which)
-        edge = np.where(h < x[0], 0, -1)                              # tangent outside
-        tangent = r[edge, which] + dr[edge, which] * (h - x[edge])
-        reluctance = np.where((h < x[0]) | (h > x[-1]), tangent, reluctance)
+        j = np.clip(np.searchsorted(x, h, side="right") - 1, 0, x.size - 2)
+        r0, r1 = r[which, j], r[which, j + 1]
+        reluctance = r0 + (r1 - r0) * ((h - x[j]) / (x[j + 1] - x[j]))
         result = (current / reluctance).reshape(shape)
         return result[()] if result.ndim == 0 else result
+
+    def compiled(self):
+        """The kernel's form of this law (:mod:`dynamics.film.compiled_laws`, LAW_TABLE), or
+        None for a subclass that changes ``B``."""
+        if type(self).B is not TabulatedLaw.B:
+            return None
+        n_h, n_i = self.film_thickness.size, self._i_nodes.size
+        data = np.concatenate(([n_h, n_i], self.film_thickness, self._i_nodes,
+                               self._b.ravel(), self._db.ravel(), self._beyond))
+        return CompiledForm(LAW_TABLE, data)
 
     # -- records
 
@@ -372,8 +392,9 @@ class TabulatedLaw(InductionLaw):
                 "B_per_A_at_zero_current_T_per_A": self.linear_permeance.tolist(),
                 "layout": "B_T[i][j] at current_A[i] and film_thickness_m[j]",
                 "interpolation": "PCHIP of B in I per film from B = 0 with the I -> 0 row's "
-                                 "slope, then PCHIP of I/B in h; outside the films: tangent of "
-                                 "I/B; above the largest current: tangent of B "
+                                 "slope, then I/B linear in h between the films; outside the "
+                                 "films: the end segment of I/B; above the largest current: "
+                                 "B grows by the films' least relative slope there "
                                  "(dynamics/film/law.py)"}
 
     @classmethod

@@ -16,11 +16,12 @@ q = -hdot Z, see docs/theory.md §3):
 Every argument is an array of nodes of one broadcast shape, SI units. A new fluid model is one new
 class with these methods (and a ``name``); :class:`dynamics.ShortMRDamper` takes an instance.
 
-Compiled path: the built-in :class:`Bingham` and :class:`BilinearBingham` (exactly these classes,
-see :func:`compiled_nu`) have their closed forms compiled (:mod:`dynamics.film.bingham`), and the
-damper then computes its whole force in the compiled kernel (:mod:`dynamics.film.kernel`). Any
-other class, including a subclass that overrides a method, is integrated through its own array
-methods (the damper's generic path, slower but the same quadrature).
+Compiled path (a protocol): a rheology's ``compiled()`` returns the nu = 1 / kappa of the
+Bingham family's closed forms (:mod:`dynamics.film.bingham`) that the damper kernel
+(:mod:`dynamics.film.kernel`) then evaluates, or None. The built-in :class:`Bingham` and
+:class:`BilinearBingham` return their nu unless a subclass overrides one of their methods (the
+kernel would silently ignore the override); any other class (no method, or None) is integrated
+through its own array methods (the damper's generic path, slower but the same quadrature).
 :data:`RHEOLOGIES` maps the configuration's ``damper.model`` strings to the classes.
 """
 
@@ -109,6 +110,15 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return bingham.film_load(a, k, np.sign(hdot), half_length, drop_to_cavitation, self.nu)
 
+    def compiled(self):
+        """nu (-) of the compiled closed forms, or None when a subclass changes a method that
+        they replace (``nu``, ``gradient``, ``centre_drop``, ``film_load``, ``yield_margin``)."""
+        owner = next((c for c in type(self).__mro__ if c in _BUILT_IN), None)
+        changed = owner is None or any(getattr(type(self), name, None)
+                                       is not getattr(owner, name, None)
+                                       for name in _COMPILED_METHODS)
+        return None if changed else float(self.nu)
+
 @dataclasses.dataclass(frozen=True)
 class Bingham(_BinghamFamily):
     """The Bingham fluid of the paper: rigid below the yield stress (docs/theory.md §3).
@@ -163,15 +173,15 @@ class BilinearBingham(_BinghamFamily):
         return self.nu * a - k * half_length
 
 
-def compiled_nu(rheology):
-    """nu = 1 / kappa of a rheology the compiled damper kernel implements, else None.
+_BUILT_IN = (Bingham, BilinearBingham)
+_COMPILED_METHODS = ("nu", "gradient", "centre_drop", "film_load", "yield_margin")
 
-    Only the exact classes :class:`Bingham` and :class:`BilinearBingham` qualify: a subclass may
-    override a method, and the kernel would silently ignore the override.
-    """
-    if type(rheology) in (Bingham, BilinearBingham):
-        return float(rheology.nu)
-    return None
+
+def compiled_nu(rheology):
+    """nu = 1 / kappa of a rheology the compiled damper kernel implements (its ``compiled()``),
+    else None (no such method, or it returns None)."""
+    compiled = getattr(rheology, "compiled", None)
+    return compiled() if callable(compiled) else None
 
 
 RHEOLOGIES = {"bingham": Bingham, "bilinear": BilinearBingham}

@@ -5,7 +5,9 @@ the sign of B irrelevant) and a ``name``; :class:`dynamics.ShortMRDamper` takes 
 ``yield_stress`` (default: :class:`QuadraticYieldStress` of its ``k_tau``, the paper's law). It
 combines with any induction law with ``B(h, current)`` (:class:`dynamics.InductionLaw` or a
 tabulated one): the damper evaluates tau_y(B(h, I)), so both the induction and the yield stress
-may saturate (docs/theory.md §3.5, §8).
+may saturate (docs/theory.md §3.5, §8). A law with a ``compiled()`` method that returns a
+:class:`~dynamics.film.compiled_laws.CompiledForm` runs in the damper's compiled kernel (both
+built-in laws do); any other runs on the damper's generic path.
 """
 
 import dataclasses
@@ -13,6 +15,7 @@ import dataclasses
 import numpy as np
 
 from dynamics.errors import DynamicsError
+from dynamics.film.compiled_laws import STRESS_QUADRATIC, STRESS_TABLE, CompiledForm
 
 
 @dataclasses.dataclass(frozen=True)
@@ -38,6 +41,12 @@ class QuadraticYieldStress:
     def tau_y(self, B):
         """Yield stress, Pa, for the induction ``B`` (T, array)."""
         return self.k_tau * B * B
+
+    def compiled(self):
+        """The kernel's form (STRESS_QUADRATIC: k_tau), None for a subclass that changes tau_y."""
+        if type(self).tau_y is not QuadraticYieldStress.tau_y:
+            return None
+        return CompiledForm(STRESS_QUADRATIC, np.array([float(self.k_tau)]))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,6 +88,14 @@ class TabulatedYieldStress:
         """Yield stress, Pa, for the induction ``B`` (T, array): linear in the table, the last
         value beyond it."""
         return np.interp(np.abs(B), self.inductions, self.stresses)
+
+    def compiled(self):
+        """The kernel's form (STRESS_TABLE: n, the inductions, the stresses), None for a subclass
+        that changes tau_y."""
+        if type(self).tau_y is not TabulatedYieldStress.tau_y:
+            return None
+        return CompiledForm(STRESS_TABLE, np.concatenate(([len(self.inductions)],
+                                                          self.inductions, self.stresses)))
 
 
 def _mrf_132dg_kPa(b):
