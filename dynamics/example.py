@@ -226,30 +226,96 @@ def away_from_window(columns, low_current, settle_time):
     return low & settled
 
 
-# The bounds of the paper's findings (the issue's criteria), one source for the verdicts and the
-# report's sentences: Campbell distance, controlled peak against the high-current one, and the
-# controlled force against the low-current one away from the window (relative).
-BOUNDS = {"campbell": 0.10, "controlled_peak": 0.15, "controlled_force": 0.10}
+# --------------------------------------------------------------------------- the findings
+# The paper's findings, each judged by one measure against one bound (issue 21's table). The
+# amplitude peak decides them; the 90 degree lag of the low-current orbit (resonance_speed) is
+# reported beside the Campbell finding as a supplementary number, not as a second verdict.
+
+NEAR_CRITICAL = 0.15
+"""Half-width of the critical band about the forward critical speed, relative: within it a held
+rotor transmits about m e omega^2 (it grows by only 1.15^2 = 1.32 across the band), so the
+force finding is judged at the top-speed hold instead, and the control findings compare peaks
+inside it."""
+
+MARGINAL = 0.05
+"""A finding whose margin lies within +-5 % of its bound is *marginal*: neither holds nor fails."""
+
+SETTLE_TIME = 0.1
+"""Time after a current switch left out of the controlled/low-current force comparison, s: five
+time constants 1 / (zeta omega_c) of the switch transient (zeta ~ 0.25, 200 rad/s)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Bound:
+    """The bound of one finding: its measure must lie below (or, ``above``, over) ``limit``.
+
+    The margin is the share of the bound left, (limit - measure) / scale (below) or
+    (measure - limit) / scale (above): 1 the whole bound, 0 on it, < 0 failed. ``scale`` is the
+    limit itself for a ratio or a share, and the tolerance |limit - 1| for a bound that is a
+    tolerance about 1 (the two control-band findings, 15 %).
+    """
+
+    limit: float
+    above: bool = False
+    scale: float = None
+
+    def margin(self, value):
+        """The share of the bound left by ``value`` (None stays None)."""
+        if value is None:
+            return None
+        scale = abs(self.limit) if self.scale is None else self.scale
+        return float(((value - self.limit) if self.above else (self.limit - value)) / scale)
+
+    def text(self):
+        return f"{'>' if self.above else '<'} {self.limit:g}"
+
+
+@dataclasses.dataclass(frozen=True)
+class Finding:
+    """One of the paper's findings: the claim, the number of :func:`findings` that measures it
+    (``measure``, described by ``measure_text``) and its :class:`Bound`."""
+
+    key: str
+    claim: str
+    measure: str
+    measure_text: str
+    bound: Bound
+
+
+FINDINGS = {f.key: f for f in (
+    Finding("campbell", "The forward critical speed is passed where the Campbell diagram "
+            "predicts", "peak_vs_campbell", "distance of the low-current peak speed from the "
+            "forward critical speed (relative)", Bound(0.10)),
+    Finding("amplitude", "More current gives a smaller vibration", "peak_amplitude_ratio_high_to_low",
+            "peak orbit, high / low current", Bound(1.0)),
+    Finding("force", "More current increases the force transmitted into the foundation",
+            "top_speed_force_ratio_high_to_low", "largest transmitted force (spring plus damper, "
+            "the larger support) over the top-speed hold, high / low current",
+            Bound(1.0, above=True)),
+    Finding("control_band", "The controlled current keeps the high current's reduction of the "
+            "peak at the critical speed", "control_band_share", "share ρ of the high current's "
+            f"reduction of the peak within ±{100 * NEAR_CRITICAL:g} % of the critical speed "
+            "that the controlled case achieves, (X_low − X_ctrl) / (X_low − X_high)",
+            Bound(0.85, above=True, scale=0.15)),
+    Finding("control_band_vs_high", "The controlled peak at the critical speed is as small as "
+            "the high current's", "control_band_peak_to_high_peak", "controlled peak within the "
+            "band / high-current overall peak", Bound(1.15, scale=0.15)),
+    Finding("control_overall", "The controlled current gives a smaller vibration than the low "
+            "one overall", "control_overall_peak_to_low_peak", "controlled overall peak / "
+            "low-current overall peak", Bound(1.0)),
+    Finding("control_away", "Away from the window the controlled force is the low-current one",
+            "force_difference_controlled_vs_low_away", "largest relative difference of the "
+            "transmitted force from the low-current case away from the window (where the latter "
+            "exceeds 10 % of its peak)", Bound(0.10)),
+    Finding("backward", "The counter-rotating critical speed has no influence on the vibration",
+            "backward_whirl_share", "largest backward whirl component of the low-current orbit "
+            "/ largest forward one", Bound(0.10)),
+)}
+"""The findings in the order of the report, by key."""
 
 
 class _Missing(Exception):
     """A finding's number that cannot be computed; the message is the reason."""
-
-
-def _relative_to_nearest(speed, critical):
-    """The forward critical speed nearest to ``speed`` (rad/s) and their relative distance."""
-    if not np.isfinite(speed):
-        raise _Missing("the speed was not reached in the run-up")
-    if not critical.size:
-        raise _Missing("the Campbell diagram has no forward critical speed")
-    nearest = critical[np.abs(critical - speed).argmin()]
-    return float(nearest), float(abs(speed - nearest) / nearest)
-
-
-def _ratio(numerator, denominator, what):
-    if not (np.isfinite(numerator) and np.isfinite(denominator)) or denominator <= 0:
-        raise _Missing(f"{what} is zero or not finite")
-    return float(numerator / denominator)
 
 
 def _record(numbers, key, compute):
@@ -260,67 +326,181 @@ def _record(numbers, key, compute):
         numbers[key], numbers[f"{key}_reason"] = None, str(why)
 
 
-def findings(columns, speed, forward_critical, low_current, settle_time=0.1):
-    """The numbers behind the paper's four findings, from the three cases' output columns.
+def _ratio(numerator, denominator, what):
+    if not (np.isfinite(numerator) and np.isfinite(denominator)) or denominator <= 0:
+        raise _Missing(f"{what} is zero or not finite")
+    return float(numerator / denominator)
+
+
+def _nearest_critical(speed, critical):
+    """The forward critical speed nearest to ``speed`` (rad/s)."""
+    if not critical.size:
+        raise _Missing("the Campbell diagram has no forward critical speed")
+    return float(critical[np.abs(critical - speed).argmin()])
+
+
+def whirl_components(columns, window_s):
+    """Forward and backward synchronous whirl amplitudes (m) of the rotor centre over time.
+
+    The orbit y + i z of an imbalance response is F e^{i phi_T} + B e^{-i phi_T}; demodulating
+    with e^{-+i phi_T} and averaging over ``window_s`` (at least a revolution) separates F and B.
+    """
+    t, omega = columns["time_s"], columns["omega_rad_per_s"]
+    phase = np.concatenate([[0.0], np.cumsum(0.5 * (omega[1:] + omega[:-1]) * np.diff(t))])
+    orbit = columns["y_m"] + 1j * columns["z_m"]
+    n = max(int(round(window_s / np.median(np.diff(t)))), 1)
+    kernel = np.ones(n) / n
+    forward = np.abs(np.convolve(orbit * np.exp(-1j * phase), kernel, mode="valid"))
+    backward = np.abs(np.convolve(orbit * np.exp(1j * phase), kernel, mode="valid"))
+    return forward, backward
+
+
+def _backward_share(low):
+    forward, backward = whirl_components(low, 2 * np.pi / max(float(low["omega_rad_per_s"].min()),
+                                                              1e-9))
+    if not forward.size or not forward.max() > 0:
+        raise _Missing("the low-current run-up has no forward whirl to compare with")
+    return float(backward.max() / forward.max())
+
+
+def in_band(columns, critical, band=NEAR_CRITICAL):
+    """Samples within ``band`` (relative) of the speed ``critical`` (rad/s)."""
+    near = np.abs(columns["omega_rad_per_s"] / critical - 1.0) <= band
+    if not near.any():
+        raise _Missing(f"the run-up never runs within {band:.0%} of the critical speed")
+    return near
+
+
+def top_speed_hold(columns):
+    """Samples of the top-speed hold: the speed within 1e-6 of its largest value."""
+    omega = columns["omega_rad_per_s"]
+    return omega >= omega.max() * (1.0 - 1e-6)
+
+
+def damper_force_B2(columns):
+    """Magnitude of the damper force at support B2 per sample, N (the paper's figs. 15-16)."""
+    return np.hypot(columns["damper_force_y_B2_N"], columns["damper_force_z_B2_N"])
+
+
+def _band_peaks(low, high, controlled, critical):
+    """The largest orbit of each case within the critical band, m."""
+    return [float(orbit_radius(c)[in_band(c, critical)].max()) for c in (low, high, controlled)]
+
+
+def _band_share(peaks):
+    x_low, x_high, x_ctrl = peaks
+    if not x_low > x_high:
+        raise _Missing("the high current does not reduce the peak within the critical band")
+    return float((x_low - x_ctrl) / (x_low - x_high))
+
+
+def _forces(columns, critical):
+    """Largest damper force at B2 and total transmitted force near the critical speed and at the
+    top-speed hold, N (the last two where the columns allow)."""
+    total = transmitted_force(columns)
+    parts = {}
+    for where, samples in (("near_critical", lambda: in_band(columns, critical)),
+                           ("top_speed", lambda: top_speed_hold(columns))):
+        try:
+            chosen = samples()
+        except _Missing:
+            continue
+        parts[f"{where}_transmitted_N"] = float(total[chosen].max())
+        if "damper_force_y_B2_N" in columns:
+            parts[f"{where}_damper_B2_N"] = float(damper_force_B2(columns)[chosen].max())
+    return parts
+
+
+def findings(columns, speed, forward_critical, low_current, settle_time=SETTLE_TIME,
+             band=NEAR_CRITICAL):
+    """The numbers behind the paper's findings (:data:`FINDINGS`), judged by the peaks.
 
     Parameters
     ----------
     columns : dict
         ``{"1A": ..., "2A": ..., "controlled": ...}`` output columns of the low-current,
         high-current and controlled cases (SI), in that order of roles whatever the currents.
-    speed : speed profile of the run
+    speed : speed profile of the run, or None
+        For the supplementary 90 degree lag speed (:func:`resonance_speed`).
     forward_critical : sequence of float
         Forward critical speeds of the Campbell diagram, rad/s.
     low_current : float
         The controlled case's current away from the critical window, A.
     settle_time : float
-        Time after a current switch left out of the comparison with the low-current case, s:
-        five time constants 1 / (zeta omega_c) of the switch transient (zeta ~ 0.25, 200 rad/s).
+        Time after a current switch left out of the away-from-window comparison, s.
+    band : float
+        Relative half-width of the critical band about the forward critical speed nearest to
+        the low-current peak (``critical_rad_per_s``).
 
     Returns
     -------
     dict
-        ``resonance_speed_rad_per_s`` (90 degrees of lag in the low-current case) and its
-        relative distance to the nearest forward critical speed; the same for the speed of the
-        largest low-current orbit (``peak_amplitude_speed_low_rad_per_s``, ``peak_vs_campbell``);
-        peak ratios high / low and controlled / high; the largest relative difference of the
-        transmitted force between the controlled and the low-current case away from the window
-        (where the low-current force exceeds 10 % of its peak).
+        The measure of each finding (``FINDINGS[k].measure``), the band and overall peaks
+        they use (m), ``critical_rad_per_s``, the controlled peak's speed and whether its
+        current is the raised one there, the damper force at B2 and the total transmitted force
+        near the critical speed and at top speed per case (``forces``, N), and the 90 degree lag
+        speed of the low-current case with its distance from the critical speed (supplementary,
+        ``resonance_speed_rad_per_s``, ``resonance_vs_campbell``); None with a ``_reason``
+        where a number cannot be computed.
     """
     low, high, controlled = columns["1A"], columns["2A"], columns["controlled"]
     critical = np.asarray(forward_critical, dtype=float)
     p_low, p_high, p_ctrl = peak(low), peak(high), peak(controlled)
-    numbers = {"resonance_speed_rad_per_s": resonance_speed(low, speed)}
-    if not np.isfinite(numbers["resonance_speed_rad_per_s"]):
-        numbers["resonance_speed_rad_per_s"] = None
-        numbers["resonance_speed_rad_per_s_reason"] = ("the orbit lag of the low-current case "
-                                                       "never passes 90 degrees")
-    resonance = numbers["resonance_speed_rad_per_s"]
-    _record(numbers, "nearest_forward_critical_rad_per_s",
-            lambda: _relative_to_nearest(_given(resonance), critical)[0])
-    _record(numbers, "resonance_vs_campbell",
-            lambda: _relative_to_nearest(_given(resonance), critical)[1])
-    numbers["peak_amplitude_speed_low_rad_per_s"] = p_low["peak_amplitude_speed_rad_per_s"]
-    _record(numbers, "peak_vs_campbell", lambda: _relative_to_nearest(
-        p_low["peak_amplitude_speed_rad_per_s"], critical)[1])
+    numbers = {"peak_amplitude_speed_low_rad_per_s": p_low["peak_amplitude_speed_rad_per_s"]}
+    _record(numbers, "critical_rad_per_s", lambda: _nearest_critical(
+        p_low["peak_amplitude_speed_rad_per_s"], critical))
+    omega_c = numbers["critical_rad_per_s"]
+    near = lambda: _known(numbers, "critical_rad_per_s")  # noqa: E731 -- the reason, if none
+    _record(numbers, "peak_vs_campbell", lambda: abs(
+        p_low["peak_amplitude_speed_rad_per_s"] / near() - 1.0))
     _record(numbers, "peak_amplitude_ratio_high_to_low", lambda: _ratio(
         p_high["peak_amplitude_m"], p_low["peak_amplitude_m"], "the low-current peak orbit"))
-    _record(numbers, "peak_force_ratio_high_to_low", lambda: _ratio(
-        p_high["peak_transmitted_force_N"], p_low["peak_transmitted_force_N"],
-        "the low-current peak force"))
-    _record(numbers, "peak_amplitude_ratio_controlled_to_high", lambda: _ratio(
-        p_ctrl["peak_amplitude_m"], p_high["peak_amplitude_m"], "the high-current peak orbit"))
+    top = [transmitted_force(c)[top_speed_hold(c)].max() for c in (low, high)]
+    numbers["top_speed_force_low_N"], numbers["top_speed_force_high_N"] = map(float, top)
+    _record(numbers, "top_speed_force_ratio_high_to_low", lambda: _ratio(
+        top[1], top[0], "the low-current force at top speed"))
+    _record(numbers, "band_peaks_m", lambda: dict(zip(
+        ("low", "high", "controlled"), _band_peaks(low, high, controlled, near()))))
+    bands = lambda: _known(numbers, "band_peaks_m")  # noqa: E731 -- the reason, if none
+    _record(numbers, "control_band_share", lambda: _band_share(
+        [bands()[k] for k in ("low", "high", "controlled")]))
+    _record(numbers, "control_band_peak_to_high_peak", lambda: _ratio(
+        bands()["controlled"], p_high["peak_amplitude_m"], "the high-current peak orbit"))
+    _record(numbers, "control_overall_peak_to_low_peak", lambda: _ratio(
+        p_ctrl["peak_amplitude_m"], p_low["peak_amplitude_m"], "the low-current peak orbit"))
+    numbers["controlled_peak_speed_rad_per_s"] = p_ctrl["peak_amplitude_speed_rad_per_s"]
+    i = int(orbit_radius(controlled).argmax())
+    numbers["controlled_peak_in_window"] = bool(np.isclose(
+        controlled["current_A"][i], controlled["current_A"].max()))
     away = _away_samples(low, controlled, low_current, settle_time)
     numbers["samples_away_from_window"] = int(away.sum())
     _record(numbers, "force_difference_controlled_vs_low_away",
             lambda: _force_difference(low, controlled, away))
+    _record(numbers, "backward_whirl_share", lambda: _backward_share(low))
+    numbers["forces"] = {role: _forces(c, omega_c) if omega_c else {}
+                         for role, c in zip(("low", "high", "controlled"),
+                                            (low, high, controlled))}
+    _supplementary_lag(numbers, low, speed, omega_c)
     return numbers
 
 
-def _given(value):
-    if value is None:
-        raise _Missing("the low-current case shows no resonance (no 90 degree lag)")
-    return value
+def _known(numbers, key):
+    """``numbers[key]``, or :class:`_Missing` with the reason it was not computed."""
+    if numbers.get(key) is None:
+        raise _Missing(numbers.get(f"{key}_reason", f"{key} was not computed"))
+    return numbers[key]
+
+
+def _supplementary_lag(numbers, low, speed, omega_c):
+    """The 90 degree lag speed of the low-current orbit and its distance from ``omega_c``."""
+    lag = resonance_speed(low, speed) if speed is not None else float("nan")
+    if not np.isfinite(lag) or omega_c is None:
+        numbers["resonance_speed_rad_per_s"] = numbers["resonance_vs_campbell"] = None
+        numbers["resonance_speed_rad_per_s_reason"] = (
+            "the orbit lag of the low-current case never passes 90 degrees")
+        return
+    numbers["resonance_speed_rad_per_s"] = lag
+    numbers["resonance_vs_campbell"] = float(abs(lag / omega_c - 1.0))
 
 
 def _away_samples(low, controlled, low_current, settle_time):
@@ -340,175 +520,27 @@ def _force_difference(low, controlled, away):
     return float(np.max(np.abs(f_ctrl - f_low) / f_low))
 
 
-def _holds(value, criterion):
-    return None if value is None else bool(criterion(value))
+def verdict(margin):
+    """"holds", "fails" or "marginal" (``|margin|`` < :data:`MARGINAL`); None without one."""
+    if margin is None:
+        return None
+    if abs(margin) < MARGINAL:
+        return "marginal"
+    return "holds" if margin > 0 else "fails"
 
 
-# each verdict and the number of :func:`findings` it judges
-CRITERIA = {
-    "forward_critical_passed_within_10_percent": "resonance_vs_campbell",
-    "high_current_smaller_peak_amplitude": "peak_amplitude_ratio_high_to_low",
-    "high_current_larger_peak_transmitted_force": "peak_force_ratio_high_to_low",
-    "controlled_peak_within_15_percent_of_high": "peak_amplitude_ratio_controlled_to_high",
-    "controlled_force_matches_low_away_within_10_percent":
-        "force_difference_controlled_vs_low_away",
-}
+def margins(numbers):
+    """``{finding key: margin}`` of the numbers of :func:`findings` (see :class:`Bound`)."""
+    return {k: f.bound.margin(numbers.get(f.measure)) for k, f in FINDINGS.items()}
 
 
-# each verdict's criterion, for a reader
-CRITERIA_TEXT = {
-    "forward_critical_passed_within_10_percent":
-        f"the low-current orbit lag passes 90° within {100 * BOUNDS['campbell']:g} % of a "
-        "forward critical speed of the Campbell diagram",
-    "high_current_smaller_peak_amplitude": "peak orbit at the high current / at the low < 1",
-    "high_current_larger_peak_transmitted_force":
-        "peak transmitted force at the high current / at the low > 1",
-    "controlled_peak_within_15_percent_of_high":
-        f"controlled peak orbit / high-current peak within 1 ± {BOUNDS['controlled_peak']:g}",
-    "controlled_force_matches_low_away_within_10_percent":
-        "away from the control window, the controlled force differs from the low-current one by "
-        f"less than {100 * BOUNDS['controlled_force']:g} % (where the latter exceeds 10 % of its "
-        "peak)",
-}
-
-
-def findings_hold(numbers):
-    """Whether each of the paper's findings holds by the criteria of :data:`BOUNDS` (see
-    :func:`findings`); None where its number could not be computed, with ``<flag>_reason``."""
-    b = BOUNDS
-    tests = {
-        "forward_critical_passed_within_10_percent": lambda v: v < b["campbell"],
-        "high_current_smaller_peak_amplitude": lambda v: v < 1.0,
-        "high_current_larger_peak_transmitted_force": lambda v: v > 1.0,
-        "controlled_peak_within_15_percent_of_high": lambda v: abs(v - 1.0) < b["controlled_peak"],
-        "controlled_force_matches_low_away_within_10_percent":
-            lambda v: v < b["controlled_force"],
-    }
-    holds = {}
-    for flag, criterion in tests.items():
-        key = CRITERIA[flag]
-        holds[flag] = _holds(numbers[key], criterion)
-        if holds[flag] is None:
-            holds[f"{flag}_reason"] = numbers.get(f"{key}_reason", f"{key} was not computed")
-    return holds
-
-
-# --------------------------------------------------------------------------- by the amplitude peak
-# The findings judged by the peaks rather than by the 90 degree lag (issue 12): a separate set of
-# numbers, so that those of :func:`findings` (and the default rig's golden values) do not move.
-
-NEAR_CRITICAL = 0.15
-"""Half-width of the band about the forward critical speed in which the peak transmitted forces
-of the high- and low-current cases are compared (relative)."""
-
-
-def _window_peak(controlled):
-    """Speed of the controlled case's largest orbit (rad/s) and whether it lies inside the
-    control window: where the current is at its raised (largest) value, not on the ramps."""
-    i = int(orbit_radius(controlled).argmax())
-    current = controlled["current_A"]
-    return float(controlled["omega_rad_per_s"][i]), bool(np.isclose(current[i], current.max()))
-
-
-def _near_critical_force(columns, critical, band):
-    """Largest transmitted force (N) at speeds within ``band`` (relative) of ``critical``."""
-    omega = columns["omega_rad_per_s"]
-    near = np.abs(omega / critical - 1.0) <= band
-    if not near.any():
-        raise _Missing(f"the run-up never runs within {band:.0%} of the critical speed")
-    return float(transmitted_force(columns)[near].max())
-
-
-def findings_by_peak(columns, speed, forward_critical, low_current, settle_time=0.1,
-                     band=NEAR_CRITICAL):
-    """The numbers behind the paper's findings judged by the amplitude peaks.
-
-    Parameters as in :func:`findings`; ``band`` is the relative half-width about the forward
-    critical speed nearest to the low-current peak in which peak forces are compared.
-
-    Returns
-    -------
-    dict
-        ``peak_vs_campbell`` (relative distance of the low-current peak's speed to the nearest
-        forward critical speed ``critical_rad_per_s``), ``peak_amplitude_ratio_high_to_low``,
-        ``near_critical_force_ratio_high_to_low`` (largest transmitted forces within ``band`` of
-        the critical speed), ``controlled_peak_speed_rad_per_s`` and
-        ``controlled_peak_in_window`` (its current there is the raised one, not on a ramp),
-        ``peak_amplitude_ratio_controlled_to_high`` and
-        ``force_difference_controlled_vs_low_away`` (as in :func:`findings`); None with a
-        ``_reason`` where a number cannot be computed.
-    """
-    low, high, controlled = columns["1A"], columns["2A"], columns["controlled"]
-    critical = np.asarray(forward_critical, dtype=float)
-    p_low, p_high, p_ctrl = peak(low), peak(high), peak(controlled)
-    numbers = {}
-    _record(numbers, "critical_rad_per_s", lambda: _relative_to_nearest(
-        p_low["peak_amplitude_speed_rad_per_s"], critical)[0])
-    _record(numbers, "peak_vs_campbell", lambda: _relative_to_nearest(
-        p_low["peak_amplitude_speed_rad_per_s"], critical)[1])
-    _record(numbers, "peak_amplitude_ratio_high_to_low", lambda: _ratio(
-        p_high["peak_amplitude_m"], p_low["peak_amplitude_m"], "the low-current peak orbit"))
-    _record(numbers, "near_critical_force_ratio_high_to_low", lambda: _ratio(
-        _near_critical_force(high, _given_critical(numbers), band),
-        _near_critical_force(low, _given_critical(numbers), band),
-        "the low-current force near the critical speed"))
-    speed_ctrl, inside = _window_peak(controlled)
-    numbers["controlled_peak_speed_rad_per_s"] = speed_ctrl
-    numbers["controlled_peak_in_window"] = inside
-    _record(numbers, "peak_amplitude_ratio_controlled_to_high", lambda: _ratio(
-        p_ctrl["peak_amplitude_m"], p_high["peak_amplitude_m"], "the high-current peak orbit"))
-    away = _away_samples(low, controlled, low_current, settle_time)
-    _record(numbers, "force_difference_controlled_vs_low_away",
-            lambda: _force_difference(low, controlled, away))
-    return numbers
-
-
-def _given_critical(numbers):
-    if numbers.get("critical_rad_per_s") is None:
-        raise _Missing("no forward critical speed near the low-current peak")
-    return numbers["critical_rad_per_s"]
-
-
-def findings_by_peak_hold(numbers):
-    """Whether each finding holds by the peaks (see :func:`findings_by_peak`), None where its
-    number could not be computed."""
-    b = BOUNDS
-    ratio = numbers["peak_amplitude_ratio_controlled_to_high"]
-    return {
-        "low_current_peak_within_10_percent_of_campbell":
-            _holds(numbers["peak_vs_campbell"], lambda v: v < b["campbell"]),
-        "high_current_smaller_peak_amplitude":
-            _holds(numbers["peak_amplitude_ratio_high_to_low"], lambda v: v < 1.0),
-        "high_current_larger_force_near_critical":
-            _holds(numbers["near_critical_force_ratio_high_to_low"], lambda v: v > 1.0),
-        "controlled_peak_in_window_within_15_percent_of_high":
-            None if ratio is None else bool(numbers["controlled_peak_in_window"]
-                                            and abs(ratio - 1.0) < b["controlled_peak"]),
-        "controlled_force_matches_low_away_within_10_percent":
-            _holds(numbers["force_difference_controlled_vs_low_away"],
-                   lambda v: v < b["controlled_force"]),
-    }
-
-
-def findings_by_peak_margins(numbers):
-    """The share of each bound left by the numbers of :func:`findings_by_peak` (1: the whole
-    bound, 0: on it, < 0: failed); for the two ratios against 1, their distance from 1."""
-    b = BOUNDS
-
-    def share(value, bound):
-        return None if value is None else float(1.0 - value / bound)
-    ratio = numbers["peak_amplitude_ratio_controlled_to_high"]
-    return {
-        "low_current_peak_within_10_percent_of_campbell":
-            share(numbers["peak_vs_campbell"], b["campbell"]),
-        "high_current_smaller_peak_amplitude":
-            None if numbers["peak_amplitude_ratio_high_to_low"] is None
-            else float(1.0 - numbers["peak_amplitude_ratio_high_to_low"]),
-        "high_current_larger_force_near_critical":
-            None if numbers["near_critical_force_ratio_high_to_low"] is None
-            else float(numbers["near_critical_force_ratio_high_to_low"] - 1.0),
-        "controlled_peak_in_window_within_15_percent_of_high":
-            None if ratio is None else share(abs(ratio - 1.0), b["controlled_peak"]),
-        "controlled_force_matches_low_away_within_10_percent":
-            share(numbers["force_difference_controlled_vs_low_away"], b["controlled_force"]),
-    }
+def verdicts(numbers):
+    """``{finding key: "holds" | "fails" | "marginal" | None}``, with ``<key>_reason`` beside a
+    None (the reason its measure could not be computed)."""
+    out = {}
+    for key, margin in margins(numbers).items():
+        out[key] = verdict(margin)
+        if margin is None:
+            measure = FINDINGS[key].measure
+            out[f"{key}_reason"] = numbers.get(f"{measure}_reason", f"{measure} was not computed")
+    return out

@@ -7,7 +7,7 @@ request off the page.
 
 Headings and figures with an ``anchor`` get an ``id``; a :class:`Contents` block lists the
 anchored headings. A :class:`Finding` is styled by the verdict its sentence states ("holds",
-"does not hold", "cannot be assessed"), with a colour, a symbol and a class, so that it reads in
+"does not hold", "cannot be assessed", "marginal"), with a colour, a symbol and a class, so that it reads in
 greyscale too.
 """
 
@@ -74,14 +74,14 @@ class Details:
 
 # Verdict phrases with their CSS class and symbol, worst first.
 VERDICTS = (("does not hold", "verdict-fails", "✘"), ("cannot be assessed", "verdict-unknown", "?"),
-            ("holds", "verdict-holds", "✔"))
+            ("marginal", "verdict-marginal", "≈"), ("holds", "verdict-holds", "✔"))
 
 
 def verdict(text):
     """``(css class, symbol)`` of the worst verdict phrase in ``text``, or ``(None, "")``.
 
     A sentence may state two verdicts ("... holds ... but ... does not hold"); it is marked by the
-    worst: does not hold, then cannot be assessed, then holds.
+    worst: does not hold, then cannot be assessed, then marginal, then holds.
     """
     plain = text.replace("**", "")
     for phrase, css, symbol in VERDICTS:
@@ -175,6 +175,10 @@ li.verdict-fails { border-left: 0.4rem double #b31d28; background: #fbeeee; }
 li.verdict-fails .symbol { color: #b31d28; }
 li.verdict-unknown { border-left: 0.4rem dashed #9a6700; background: #fbf6e6; }
 li.verdict-unknown .symbol { color: #9a6700; }
+li.verdict-marginal { border-left: 0.4rem dotted #8250df; background: #f5f0fd; }
+li.verdict-marginal .symbol { color: #8250df; }
+strong.verdict-marginal { color: #8250df; }
+section.verdict { border: 2px solid #444; padding: 0.2rem 1rem 0.6rem; margin: 1rem 0; }
 strong.verdict-holds { color: #1a7f37; }
 strong.verdict-fails { color: #b31d28; text-decoration: underline; }
 strong.verdict-unknown { color: #9a6700; font-style: italic; }

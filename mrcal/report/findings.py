@@ -6,10 +6,10 @@ conclusion whose stage did not run is reported as not checked.
 
 import numpy as np
 
-from dynamics.example import BOUNDS, CRITERIA, NEAR_CRITICAL
+from dynamics.example import FINDINGS, MARGINAL, whirl_components  # noqa: F401 (re-exported)
 from mrcal.io.output import read_csv, read_json
 from mrcal.stages.compare import TARGET as TARGET_FIT  # bound on |X - X_paper| / X_paper
-BACKWARD_SHARE = 0.10  # backward whirl below 10 % of forward: "no influence" of the backward critical
+BACKWARD_SHARE = FINDINGS["backward"].bound.limit  # backward whirl below 10 % of the forward
 
 
 class Unassessable(Exception):
@@ -20,6 +20,7 @@ def _verdict(flag):
     if flag is None:
         raise Unassessable("its criterion could not be evaluated")
     return "**holds**" if flag else "**does not hold**"
+
 
 
 def _number(numbers, key):
@@ -47,22 +48,6 @@ def proportionality(table):
     h = np.round(table["film_thickness_m"], 9)
     ratio = table["B_mean_abs_T"] / table["current_A"]
     return max(float(np.ptp(ratio[h == v]) / np.mean(ratio[h == v])) for v in np.unique(h))
-
-
-def whirl_components(columns, window_s):
-    """Forward and backward synchronous whirl amplitudes (m) of the rotor centre over time.
-
-    The orbit y + i z of an imbalance response is F e^{i phi_T} + B e^{-i phi_T}; demodulating
-    with e^{-+i phi_T} and averaging over ``window_s`` (at least a revolution) separates F and B.
-    """
-    t, omega = columns["time_s"], columns["omega_rad_per_s"]
-    phase = np.concatenate([[0.0], np.cumsum(0.5 * (omega[1:] + omega[:-1]) * np.diff(t))])
-    orbit = columns["y_m"] + 1j * columns["z_m"]
-    n = max(int(round(window_s / np.median(np.diff(t)))), 1)
-    kernel = np.ones(n) / n
-    forward = np.abs(np.convolve(orbit * np.exp(-1j * phase), kernel, mode="valid"))
-    backward = np.abs(np.convolve(orbit * np.exp(1j * phase), kernel, mode="valid"))
-    return forward, backward
 
 
 def _magnetic(out):
@@ -151,133 +136,144 @@ def _campbell(out, speed_range):
         f"({', '.join(f'{w:.1f}' for w in backward) or 'none'} rad/s)."]
 
 
-CLAIMS = {
-    "campbell": "The forward critical speed is passed where the Campbell diagram predicts",
-    "amplitude": "More current gives a smaller vibration near the critical speed",
-    "control": "The controlled current keeps the small peak",
-    "backward": "The counter-rotating critical speed has no influence on the vibration",
-}
+# --------------------------------------------------------------------------- the run-up findings
+
+VERDICT_TEXT = {"holds": "**holds**", "fails": "**does not hold**", "marginal": "**marginal**",
+                None: "**cannot be assessed**"}
+SYMBOL = {"holds": "✔", "fails": "✘", "marginal": "≈", None: "?"}
+
+MARGIN_DEFINITION = (
+    "**Margin** is the share of the bound left: (bound − measure) / scale for an upper bound, "
+    "(measure − bound) / scale for a lower one, the scale being the bound itself, or the 15 % "
+    "tolerance for the two control-band findings. 1 is the whole bound left, 0 is on it, below 0 "
+    f"the finding fails; within ±{MARGINAL:g} of 0 it is **marginal**, neither holding nor "
+    "failing.")
+
+
+def _run_summary(out):
+    summary = read_json(out / "simulate" / "summary.json")
+    if not isinstance(summary, dict) or not isinstance(summary.get("findings"), dict):
+        return None
+    return summary
+
+
+def _case_labels(summary):
+    return [name.replace("A", " A") for name in list(summary["cases"])[:2]]
+
+
+def verdict_rows(summary):
+    """``(symbol and verdict, claim, measure, value, bound, margin)`` of every run-up finding."""
+    numbers = summary["findings"]
+    verdicts, margins = summary.get("findings_verdicts") or {}, summary.get("findings_margins") or {}
+    rows = []
+    for key, f in FINDINGS.items():
+        v, value, margin = verdicts.get(key), numbers.get(f.measure), margins.get(key)
+        rows.append((f"{SYMBOL[v]} {VERDICT_TEXT[v]}", f.claim, f.measure_text,
+                     "—" if value is None else f"{value:.3g}", f.bound.text(),
+                     "—" if margin is None else f"{margin:+.2f}"))
+    return tuple(rows)
+
+
+def _why(key, numbers, labels):
+    """One sentence saying why the finding ``key`` fails or is marginal, from the numbers."""
+    low, high = labels
+    forces = numbers.get("forces") or {}
+    um = lambda m: f"{1e6 * m:.0f} µm"  # noqa: E731 -- a short local formatter
+    if key == "campbell":
+        return (f"the {low} peak comes at {numbers['peak_amplitude_speed_low_rad_per_s']:.0f} rad/s, "
+                f"{100 * numbers['peak_vs_campbell']:.0f} % from the critical speed "
+                f"{numbers['critical_rad_per_s']:.0f} rad/s: the sweep rate and the films' "
+                "damping push an amplitude peak above the natural frequency (its orbit lag "
+                "passes 90° at " + (f"{numbers['resonance_speed_rad_per_s']:.0f} rad/s)"
+                                    if numbers.get("resonance_speed_rad_per_s") else "no speed)"))
+    if key == "amplitude":
+        return (f"the {high} films do not hold the rotor back: its peak orbit is "
+                f"{numbers['peak_amplitude_ratio_high_to_low']:.2f} times the {low} one")
+    if key == "force":
+        f_low, f_high = numbers["top_speed_force_low_N"], numbers["top_speed_force_high_N"]
+        return (f"at the top-speed hold the supercritical rotor spins about its centre of gravity "
+                f"whatever the current: it transmits {f_high:.0f} N at {high} against "
+                f"{f_low:.0f} N at {low}, set by the cage springs and the films' force there")
+    if key in ("control_band", "control_band_vs_high"):
+        band = numbers.get("band_peaks_m") or {}
+        return (f"within the critical band the controlled peak is {um(band.get('controlled', 0))} "
+                f"against {um(band.get('high', 0))} at {high} and {um(band.get('low', 0))} at "
+                f"{low}: the current is not yet raised, or its films still slip, where the "
+                "rotor resonates")
+    if key == "control_overall":
+        return (f"the controlled case's largest orbit comes at "
+                f"{numbers['controlled_peak_speed_rad_per_s']:.0f} rad/s, "
+                + ("inside" if numbers.get("controlled_peak_in_window") else "outside")
+                + f" its window, {numbers['control_overall_peak_to_low_peak']:.2f} times the "
+                f"{low} peak: every case ends near the supercritical orbit e r²/(r² − 1)")
+    if key == "control_away":
+        return (f"away from the window the controlled force still differs by "
+                f"{100 * numbers['force_difference_controlled_vs_low_away']:.1f} %: the switch "
+                "transient has not died out")
+    if key == "backward":
+        return (f"the backward whirl reaches {100 * numbers['backward_whirl_share']:.1f} % of "
+                "the forward one: the supports are anisotropic enough to excite it")
+    return ""
+
+
+def why_sentences(summary):
+    """``[(claim, sentence)]``: why each failing or marginal run-up finding fails or is
+    marginal (a finding that cannot be assessed gives its reason)."""
+    numbers, verdicts = summary["findings"], summary.get("findings_verdicts") or {}
+    labels = _case_labels(summary)
+    out = []
+    for key, f in FINDINGS.items():
+        v = verdicts.get(key)
+        if v in ("fails", "marginal"):
+            try:
+                text = _why(key, numbers, labels)
+            except (KeyError, TypeError, ValueError) as error:
+                text = f"its numbers are incomplete ({type(error).__name__}: {error})"
+            out.append((f.claim, f"{text}."))
+        elif v is None:
+            out.append((f.claim, f"{verdicts.get(f'{key}_reason', 'not computed')}."))
+    return out
+
+
+def _detail(key, numbers, labels):
+    """The numbers a finding's sentence gives beside its measure."""
+    low, high = labels
+    if key == "campbell":
+        lag = numbers.get("resonance_speed_rad_per_s")
+        return (f"the {low} peak orbit comes at "
+                f"{numbers['peak_amplitude_speed_low_rad_per_s']:.1f} rad/s, "
+                f"{numbers['critical_rad_per_s']:.1f} rad/s predicted"
+                + (f"; supplementary: its orbit lag passes 90° at {lag:.1f} rad/s "
+                   f"({100 * numbers['resonance_vs_campbell']:.1f} % from it)" if lag else ""))
+    if key == "force":
+        return (f"{numbers['top_speed_force_high_N']:.1f} N at {high}, "
+                f"{numbers['top_speed_force_low_N']:.1f} N at {low}")
+    if key in ("control_band", "control_band_vs_high") and numbers.get("band_peaks_m"):
+        band = numbers["band_peaks_m"]
+        return (f"band peaks {1e6 * band['low']:.1f} µm ({low}), {1e6 * band['high']:.1f} µm "
+                f"({high}), {1e6 * band['controlled']:.1f} µm (controlled)")
+    if key == "control_overall":
+        return (f"the controlled peak at {numbers['controlled_peak_speed_rad_per_s']:.1f} rad/s, "
+                + ("inside" if numbers.get("controlled_peak_in_window") else "outside")
+                + " its window")
+    return ""
 
 
 def _runup(out):
-    summary = read_json(out / "simulate" / "summary.json")
-    if not isinstance(summary, dict) or "findings" not in summary:
+    summary = _run_summary(out)
+    if summary is None:
         return []
-    numbers, holds = summary["findings"] or {}, summary.get("findings_hold") or {}
-    low, high = (name.replace("A", " A") for name in list(summary["cases"])[:2])
-    n = lambda key: _number(numbers, key)  # noqa: E731 -- a short local accessor
-    # a verdict is read after its number, so a missing one gives the number's recorded reason
-    v = lambda flag: (n(CRITERIA[flag]), _verdict(holds.get(flag)))[1]  # noqa: E731
-    sentences = [
-        _assess(CLAIMS["campbell"], lambda: (
-            f"“{CLAIMS['campbell']}” {v('forward_critical_passed_within_10_percent')}: the {low} "
-            f"run-up resonates (orbit lag through 90°) at {n('resonance_speed_rad_per_s'):.1f} "
-            f"rad/s, {100 * n('resonance_vs_campbell'):.1f} % from "
-            f"{n('nearest_forward_critical_rad_per_s'):.1f} rad/s; its largest orbit comes "
-            f"later, at {n('peak_amplitude_speed_low_rad_per_s'):.1f} rad/s "
-            f"({100 * n('peak_vs_campbell'):+.1f} %), as the damping and the sweep rate shift "
-            "an amplitude peak above the natural frequency.")),
-        _assess(CLAIMS["amplitude"], lambda: (
-            f"“{CLAIMS['amplitude']}” {v('high_current_smaller_peak_amplitude')} (peak orbit at "
-            f"{high} / at {low} = {n('peak_amplitude_ratio_high_to_low'):.3f}) “but a larger "
-            f"force into the foundation” {v('high_current_larger_peak_transmitted_force')} (peak "
-            f"transmitted force ratio {n('peak_force_ratio_high_to_low'):.3f}).")),
-        _assess(CLAIMS["control"], lambda: (
-            f"“{CLAIMS['control']}” {v('controlled_peak_within_15_percent_of_high')} "
-            f"(controlled / {high} peak = {n('peak_amplitude_ratio_controlled_to_high'):.3f}, "
-            f"bound 1 ± {BOUNDS['controlled_peak']:g}) “and the force increase stays in the "
-            f"window of high current” "
-            f"{v('controlled_force_matches_low_away_within_10_percent')} (away from it the "
-            f"transmitted force differs from the {low} case by "
-            f"{100 * n('force_difference_controlled_vs_low_away'):.3g} %, bound "
-            f"{100 * BOUNDS['controlled_force']:g} %).")),
-    ]
-    return sentences + _by_peak(summary, low, high) + _backward(out, next(iter(summary["cases"])))
+    numbers = summary["findings"]
+    verdicts, margins = summary.get("findings_verdicts") or {}, summary.get("findings_margins") or {}
+    labels = _case_labels(summary)
 
-
-# the claims judged by the amplitude peak (dynamics.example.findings_by_peak), each with the
-# number it is judged by
-PEAK_CLAIMS = {
-    "low_current_peak_within_10_percent_of_campbell":
-        "The low-current peak lies within 10 % of the Campbell forward critical speed",
-    "high_current_smaller_peak_amplitude": "More current gives a smaller peak",
-    "high_current_larger_force_near_critical":
-        f"More current gives a larger force within ±{100 * NEAR_CRITICAL:g} % of the critical "
-        "speed",
-    "controlled_peak_in_window_within_15_percent_of_high":
-        "The controlled case's largest orbit lies inside its window, within 15 % of the "
-        "high-current peak",
-    "controlled_force_matches_low_away_within_10_percent":
-        "Away from the window the controlled force matches the low-current one within 10 %",
-}
-
-
-def _margin(margins, flag):
-    value = (margins or {}).get(flag)
-    return "" if value is None else f", margin {value:+.2f} of the bound"
-
-
-def _by_peak(summary, low, high):
-    """The findings judged by the amplitude peaks, each with its number, bound and margin (the
-    share of the bound left: 1 the whole bound, 0 on it, < 0 failed)."""
-    numbers = summary.get("findings_by_peak")
-    if not isinstance(numbers, dict):
-        return []
-    holds = summary.get("findings_by_peak_hold") or {}
-    margins = summary.get("findings_by_peak_margins") or {}
-    n = lambda key: _number(numbers, key)  # noqa: E731 -- a short local accessor
-    low_case = next(iter(summary["cases"].values()))
-
-    def claim(flag, build):
-        def sentence():
-            detail = build()    # the numbers first: a missing one gives its recorded reason
-            return (f"By the peak: “{PEAK_CLAIMS[flag]}” {_verdict(holds.get(flag))}: "
-                    f"{detail}{_margin(margins, flag)}.")
-        return _assess(PEAK_CLAIMS[flag], sentence)
-
-    inside = "inside" if numbers.get("controlled_peak_in_window") else "outside"
-    return [
-        claim("low_current_peak_within_10_percent_of_campbell", lambda: (
-            f"the {low} peak orbit comes at "
-            f"{float(low_case['peak_amplitude_speed_rad_per_s']):.1f} rad/s, "
-            f"{100 * n('peak_vs_campbell'):.1f} % from {n('critical_rad_per_s'):.1f} rad/s "
-            f"(bound {100 * BOUNDS['campbell']:g} %)")),
-        claim("high_current_smaller_peak_amplitude", lambda: (
-            f"peak orbit at {high} / at {low} = {n('peak_amplitude_ratio_high_to_low'):.3f} "
-            "(bound < 1)")),
-        claim("high_current_larger_force_near_critical", lambda: (
-            f"largest transmitted force within ±{100 * NEAR_CRITICAL:g} % of "
-            f"{n('critical_rad_per_s'):.1f} rad/s at {high} / at {low} = "
-            f"{n('near_critical_force_ratio_high_to_low'):.3f} (bound > 1)")),
-        claim("controlled_peak_in_window_within_15_percent_of_high", lambda: (
-            f"it comes at {n('controlled_peak_speed_rad_per_s'):.1f} rad/s, {inside} the "
-            f"window, controlled / {high} peak = "
-            f"{n('peak_amplitude_ratio_controlled_to_high'):.3f} "
-            f"(bound 1 ± {BOUNDS['controlled_peak']:g}, and inside the window)")),
-        claim("controlled_force_matches_low_away_within_10_percent", lambda: (
-            f"it differs by {100 * n('force_difference_controlled_vs_low_away'):.3g} % "
-            f"(bound {100 * BOUNDS['controlled_force']:g} %)")),
-    ]
-
-
-def _backward(out, case):
-    path = out / "simulate" / f"case_{case}.csv"
-    if not path.exists():
-        return []
-    return [_assess(CLAIMS["backward"], lambda: _backward_sentence(read_csv(path), case))]
-
-
-def _backward_sentence(columns, case):
-    window = 2 * np.pi / max(float(columns["omega_rad_per_s"].min()), 1e-9)
-    forward, backward = whirl_components(columns, window)
-    if not forward.size or not forward.max() > 0:
-        raise Unassessable(f"the {case} run-up has no forward whirl to compare with")
-    share = float(backward.max() / forward.max())
-    label = case.replace("A", " A")
-    return (f"“{CLAIMS['backward']}” {_verdict(share < BACKWARD_SHARE)}: the backward whirl "
-            f"component of the {label} run-up never exceeds {100 * share:.2f} % of the largest "
-            f"forward one (bound {100 * BACKWARD_SHARE:.0f} %, margin "
-            f"{1 - share / BACKWARD_SHARE:+.2f} of the bound).")
+    def sentence(key, f):
+        value = _number(numbers, f.measure)     # a missing one gives its recorded reason
+        detail = _detail(key, numbers, labels)
+        return (f"“{f.claim}” {VERDICT_TEXT[verdicts.get(key)]}: {f.measure_text} = "
+                f"{value:.3g} (bound {f.bound.text()}, margin {margins[key]:+.2f})"
+                + (f"; {detail}" if detail else "") + ".")
+    return [_assess(f.claim, lambda key=key, f=f: sentence(key, f)) for key, f in FINDINGS.items()]
 
 
 def _section(claim, part):

@@ -1,8 +1,9 @@
 """The study report: ``report.md`` and a self-contained ``report.html`` in the run folder.
 
 Everything in it is read back from the stage folders, so the report shows exactly what the
-stages wrote; the findings and the caveats are generated from those numbers. Order: contents,
-findings, caveats, the figures in the paper's order (figs. 4-18, then the overlay and the orbits),
+stages wrote; the findings and the caveats are generated from those numbers. Order: the verdict
+block (one line per finding, why each failing one fails, the fitted constants, the critical
+speeds and the peaks), contents, findings, caveats, the figures in the paper's order (figs. 4-18, then the overlay and the orbits),
 the files of the run, the stages, and the configuration at the end, collapsed.
 """
 
@@ -111,12 +112,10 @@ def paper_figures(case_names):
 FINDING_FIGURES = (
     ("proportional to I", "fig8"), ("approximates the FEM induction", "fig9"),
     ("fitted constants", "fig9"), ("passes the critical speeds", "fig12"),
-    ("passed where the Campbell", "overlay"), ("smaller vibration", "fig13"),
-    ("controlled current", "fig18"), ("counter-rotating", "orbits"),
-    # the findings by the amplitude peak (mrcal.report.findings.PEAK_CLAIMS)
-    ("Campbell forward critical speed", "overlay"), ("smaller peak", "fig13"),
-    ("larger force within", "overlay"), ("controlled case's largest orbit", "fig18"),
-    ("Away from the window", "fig18"),
+    # the run-up findings (dynamics.example.FINDINGS)
+    ("passed where the Campbell", "overlay"), ("More current gives a smaller", "fig13"),
+    ("force transmitted into the foundation", "fig16"), ("controlled", "fig18"),
+    ("Away from the window", "fig18"), ("counter-rotating", "orbits"),
 )
 
 
@@ -137,6 +136,57 @@ def _fmt(value, digits=4):
 
 
 # --------------------------------------------------------------------------- findings, caveats
+
+
+def _verdict_blocks(out):
+    """The answer first: one line per run-up finding (verdict, measure, bound, margin), why each
+    failing or marginal one fails, then the fitted constants, the critical speeds and the peaks
+    of every case."""
+    summary = findings_module._run_summary(out)
+    blocks = [Heading("Verdict", 2, "verdict")]
+    if summary is None:
+        return blocks + [Paragraph("No run-up findings: the simulate stage did not run, or "
+                                   "not with the three cases (low, high, controlled current).")]
+    blocks += [Paragraph(findings_module.MARGIN_DEFINITION),
+               Table(("verdict", "claim", "measure", "value", "bound", "margin"),
+                     findings_module.verdict_rows(summary))]
+    why = findings_module.why_sentences(summary)
+    if why:
+        blocks.append(Paragraph("**Why:** " + " ".join(f"“{claim}”: {text}"
+                                                      for claim, text in why)))
+    compare = read_json(out / "compare" / "compare.json")
+    if compare:
+        blocks.append(Table(("quantity", "unit", "fitted", "paper", "difference"),
+                            _compare_rows(compare)))
+    campbell = read_json(out / "campbell" / "critical_speeds.json") or summary.get(
+        "critical_speeds")
+    if campbell:
+        blocks.append(Paragraph(critical_text(campbell)))
+    blocks.append(force_table(summary))
+    return blocks
+
+
+def force_table(summary):
+    """Peak orbit and peak force of each case, and the damper force at B2 beside the total
+    transmitted force near the critical speed and at top speed (the paper's figs. 15-16)."""
+    forces = summary["findings"].get("forces") or {}
+    rows = []
+    for (name, case), role in zip(summary["cases"].items(), ("low", "high", "controlled")):
+        f = forces.get(role, {})
+        cells = [f.get(k) for k in ("near_critical_damper_B2_N", "near_critical_transmitted_N",
+                                    "top_speed_damper_B2_N", "top_speed_transmitted_N")]
+        rows.append((name, f"{1e6 * case['peak_amplitude_m']:.1f}",
+                     f"{case['peak_amplitude_speed_rad_per_s']:.1f}",
+                     f"{case['peak_transmitted_force_N']:.1f}",
+                     *("" if c is None else f"{c:.1f}" for c in cells)))
+    return Table(("case", "peak orbit [µm]", "at [rad/s]", "peak force [N]",
+                  "damper B2 near critical [N]", "total near critical [N]",
+                  "damper B2 at top speed [N]", "total at top speed [N]"), tuple(rows))
+
+
+def _compare_rows(compare):
+    return tuple((r["quantity"], r["unit"], f"{r['fitted']:.4f}", f"{r['paper']:.4f}",
+                  f"{100 * r['relative_difference']:+.1f} %") for r in compare["rows"])
 
 
 def _finding_blocks(out, study, anchors):
@@ -222,8 +272,36 @@ def law_of_summary(law):
 
 
 def fluid_caveat(study, summary):
-    """The sentence comparing the fluid's k_tau with commercial fluids, and the yield stresses."""
-    k_tau = study.si("fluid")["k_tau"]
+    """The sentence describing the fluid the run used: its yield-stress law (for the paper's
+    tau_y = k_tau B^2, against commercial fluids), its viscosity and the yield stresses the
+    run-up's law gives at the concentric film."""
+    from mrcal.config.schema.dynamics import build_yield_stress, fluid_viscosity
+
+    fluid, stress = study.si("fluid"), build_yield_stress(study)
+    eta = fluid_viscosity(study)
+    if fluid["yield_stress"] == "quadratic":
+        text = _quadratic_fluid(fluid["k_tau"])
+    else:
+        b, tau = np.asarray(stress.inductions), np.asarray(stress.stresses)
+        half = float(stress.tau_y(np.array(0.5)))
+        text = (f"**Fluid:** yield-stress law {stress.name} (τ_y(B) tabulated on {b.size} rows, "
+                f"linear between them: {half / 1e3:.3g} kPa at 0.5 T, {tau[-1] / 1e3:.3g} kPa "
+                f"from {b[-1]:g} T on, where it saturates)")
+        text += (f", from {COMMERCIAL_SOURCE}'s class of fluids." if stress.name == "MRF-132DG"
+                 else ".")
+    text += f" Plastic viscosity {eta:.3g} Pa s."
+    law = law_of_summary((summary or {}).get("law"))
+    if law:
+        c = study.si("damper")["clearance"]
+        current = study.si("current")
+        stresses = [f"{float(stress.tau_y(law.B(c, i))):.3g} Pa at {i:g} A"
+                    for i in (current["low"], current["high"])]
+        text += (f" At the concentric film (c = {1e3 * c:g} mm) the law of the run-up gives a "
+                 f"yield stress of {' and '.join(stresses)}.")
+    return text
+
+
+def _quadratic_fluid(k_tau):
     low, high = COMMERCIAL_K_TAU
     if k_tau <= 0:
         against = "no yield stress at all (a Newtonian film), unlike"
@@ -233,17 +311,8 @@ def fluid_caveat(study, summary):
         against = f"about {k_tau / high:.1f} times stronger than"
     else:
         against = "within the range of"
-    text = (f"**Fluid:** k_tau = {k_tau:.3g} Pa/T² (τ_y = k_tau B²), {against} commercial fluids "
+    return (f"**Fluid:** k_tau = {k_tau:.3g} Pa/T² (τ_y = k_tau B²), {against} commercial fluids "
             f"(k_tau ≈ {low:.0f}–{high:.0f} Pa/T², from {COMMERCIAL_SOURCE}).")
-    law = law_of_summary((summary or {}).get("law"))
-    if law:
-        c = study.si("damper")["clearance"]
-        current = study.si("current")
-        stresses = [f"{k_tau * float(law.B(c, i)) ** 2:.3g} Pa "
-                    f"at {i:g} A" for i in (current["low"], current["high"])]
-        text += (f" At the concentric film (c = {1e3 * c:g} mm) the law of the run-up gives a "
-                 f"yield stress of {' and '.join(stresses)}.")
-    return text
 
 
 def criteria_rows(summary):
@@ -259,10 +328,9 @@ def criteria_rows(summary):
             ("the counter-rotating critical speed has no influence",
              f"backward whirl component < {100 * f.BACKWARD_SHARE:.0f} % of the largest forward "
              "one")]
-    from dynamics.example import CRITERIA_TEXT
-
-    if (summary or {}).get("findings_hold"):
-        rows += [(f"run-up: {key.replace('_', ' ')}", text) for key, text in CRITERIA_TEXT.items()]
+    if (summary or {}).get("findings_verdicts"):
+        rows += [(f"run-up: {x.claim}", f"{x.measure_text} {x.bound.text()}")
+                 for x in f.FINDINGS.values()]
     return tuple(rows)
 
 
@@ -365,9 +433,8 @@ def _fit_blocks(out):
     blocks = []
     compare = read_json(out / "compare" / "compare.json")
     if compare:
-        rows = tuple((r["quantity"], r["unit"], f"{r['fitted']:.4f}", f"{r['paper']:.4f}",
-                      f"{100 * r['relative_difference']:+.1f} %") for r in compare["rows"])
-        blocks.append(Table(("quantity", "unit", "fitted", "paper", "difference"), rows))
+        blocks.append(Table(("quantity", "unit", "fitted", "paper", "difference"),
+                            _compare_rows(compare)))
         blocks.append(Paragraph(f"Unit reading of X2: {compare['x2_reading']}."))
     calibration = read_json(out / "calibrate" / "calibration.json")
     text = _fit_statistics(calibration) if calibration else ""
@@ -516,6 +583,8 @@ def draw_report_figures(study, out):
 
 def report_blocks(study, out, records, quick=False):
     """The report as a list of document blocks."""
+    from mrcal.config.schema.dynamics import effective_study
+    study = effective_study(study)      # the values the run used (config.toml shows the same)
     stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     summary = read_json(out / "simulate" / "summary.json") or {}
     figures = paper_figures(summary.get("cases", {}))
@@ -523,8 +592,9 @@ def report_blocks(study, out, records, quick=False):
     blocks = [Heading("mrcal study report", 1),
               Paragraph(f"mrcal {__version__}, written {stamp}"
                         + (", **quick mode** (coarse mesh, short run-up)" if quick else "")
-                        + f". Output folder `{out}`."),
-              Contents()]
+                        + f". Output folder `{out}`.")]
+    blocks += _verdict_blocks(out)
+    blocks += [Contents()]
     blocks += _finding_blocks(out, study, anchors)
     blocks += _caveat_blocks(out, study)
     blocks += _figure_blocks(out, figures)

@@ -2,8 +2,8 @@
 
 :func:`simulate` computes and writes nothing. :meth:`RunUps.save` writes one CSV per case
 (``case_<name>.csv``, SI columns), ``summary.json`` (peak amplitude and its speed, peak
-transmitted force, critical speeds, the paper's findings by the 90 degree lag and by the
-amplitude peak, with their margins) and figures like the paper's figures 11,
+transmitted force, critical speeds, the paper's findings (dynamics.example.FINDINGS) with their
+numbers, margins and verdicts) and figures like the paper's figures 11,
 13-18 plus an overlay of the cases. If the film closes or the solver stalls or fails,
 :func:`simulate` raises :class:`RunStopped`, whose ``partial`` holds the cases so far (the
 stopped one up to its last sample); saving it writes them, and the command exits 1.
@@ -210,6 +210,10 @@ def simulate(study, law=None, options=SimulateOptions()):
     """
     law = build_law(study) if law is None else law
     setup = build_cases(study, law, options.quick)
+    generic = setup.damper.generic_path
+    if generic:
+        log.info("the film force takes the generic (Python) path, about 20 times slower: %s",
+                 generic)
     summary = {"quick": options.quick, "law": law.summary(),
                "damper_model": setup.damper.model, "critical_speeds": critical_speeds(setup),
                "cases": {}}
@@ -268,10 +272,9 @@ def _stopped(study, summary, cases, name, system, error):
                       RunUps(study, cases, summary), name)
 
 
-# the findings of summary.json: by the 90 degree lag (example.findings) and by the amplitude
-# peak (example.findings_by_peak) with the share of each bound left
-FINDING_KEYS = ("findings", "findings_hold", "findings_by_peak", "findings_by_peak_hold",
-                "findings_by_peak_margins")
+# the findings of summary.json (example.FINDINGS): the numbers, the share of each bound left
+# and the verdicts (holds, fails, marginal)
+FINDING_KEYS = ("findings", "findings_margins", "findings_verdicts")
 
 
 def _findings(study, setup, cases, critical):
@@ -281,36 +284,14 @@ def _findings(study, setup, cases, critical):
         return {}
     roles = dict(zip(("1A", "2A", "controlled"), (cases[n].columns for n in names)))
     numbers = example.findings(roles, setup.speed, critical["forward_rad_per_s"], c["low"])
-    by_peak = example.findings_by_peak(roles, setup.speed, critical["forward_rad_per_s"],
-                                       c["low"])
-    return {"findings": numbers, "findings_hold": example.findings_hold(numbers),
-            "findings_by_peak": by_peak,
-            "findings_by_peak_hold": _with_reasons(example.findings_by_peak_hold(by_peak),
-                                                   by_peak),
-            "findings_by_peak_margins": _with_reasons(example.findings_by_peak_margins(by_peak),
-                                                      by_peak)}
-
-
-# each verdict by the peak and the number of example.findings_by_peak it judges
-BY_PEAK_NUMBERS = {
-    "low_current_peak_within_10_percent_of_campbell": "peak_vs_campbell",
-    "high_current_smaller_peak_amplitude": "peak_amplitude_ratio_high_to_low",
-    "high_current_larger_force_near_critical": "near_critical_force_ratio_high_to_low",
-    "controlled_peak_in_window_within_15_percent_of_high":
-        "peak_amplitude_ratio_controlled_to_high",
-    "controlled_force_matches_low_away_within_10_percent":
-        "force_difference_controlled_vs_low_away",
-}
-
-
-def _with_reasons(flags, numbers):
-    """``flags`` with ``<flag>_reason`` beside each None: the reason of the number it judges."""
-    out = dict(flags)
-    for flag, value in flags.items():
-        if value is None:
-            key = BY_PEAK_NUMBERS[flag]
-            out[f"{flag}_reason"] = numbers.get(f"{key}_reason", f"{key} was not computed")
-    return out
+    rotor = study.si("rotor")
+    top = float(np.max(roles["2A"]["omega_rad_per_s"]))
+    numbers["imbalance_force_top_speed_N"] = rotor["mass"] * rotor["eccentricity"] * top**2
+    if numbers.get("critical_rad_per_s"):
+        numbers["imbalance_force_critical_N"] = (rotor["mass"] * rotor["eccentricity"]
+                                                 * numbers["critical_rad_per_s"] ** 2)
+    return {"findings": numbers, "findings_margins": example.margins(numbers),
+            "findings_verdicts": example.verdicts(numbers)}
 
 
 # --------------------------------------------------------------------------- command line

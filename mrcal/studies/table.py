@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from dynamics import example
 from mrcal.io.output import read_csv, read_json, write_csv, write_json
 
 ROLES = ("low", "high", "controlled", "time_table")
@@ -19,9 +20,7 @@ CASE_COLUMNS = ("peak_amplitude_m", "peak_amplitude_speed_rad_per_s",
                 *(f"peak_force_{b}_N" for b in SUPPORTS))
 CRITICAL = tuple(f"{kind}_critical_{i}_rad_per_s" for kind in ("forward", "backward")
                  for i in (1, 2))
-FINDINGS = ("forward_critical_passed_within_10_percent", "high_current_smaller_peak_amplitude",
-            "high_current_larger_peak_transmitted_force", "controlled_peak_within_15_percent_of_high",
-            "controlled_force_matches_low_away_within_10_percent")
+FINDINGS = tuple(example.FINDINGS)  # the columns holds.<key>: holds, fails or marginal
 TIMING_COLUMNS = ("wall_time_s",)  # differ between runs of the same study
 
 
@@ -72,7 +71,7 @@ def point_row(task, folder, status, error, wall_time):
         row.update(_critical(folder))
         row["X1_A_per_T"] = summary["law"]["X1_A_per_T"]
         row["X2_A_per_T_m"] = summary["law"]["X2_A_per_T_m"]
-        holds = summary.get("findings_hold") or {}
+        holds = summary.get("findings_verdicts") or {}
         row.update({f"holds.{k}": holds.get(k) for k in FINDINGS})
     row.update({"wall_time_s": wall_time, "status": status, "error": error or ""})
     return row

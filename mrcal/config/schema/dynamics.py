@@ -161,6 +161,16 @@ def fluid_viscosity(study):
     return fluid["viscosity"]
 
 
+def effective_study(study):
+    """``study`` with the values the run uses written out: a named fluid's own viscosity in
+    fluid.viscosity when that key was left at its default (the saved config.toml then shows the
+    viscosity of the run, and running it again gives the same run)."""
+    used = fluid_viscosity(study)
+    if used == study.si("fluid")["viscosity"]:
+        return study
+    return study.with_values({study.key("fluid", "viscosity"): used})
+
+
 def build_damper(study, law):
     """The short MR damper of [damper] and [fluid] with the induction law ``law``."""
     fluid = study.si("fluid")
