@@ -1,4 +1,4 @@
-"""The shipped example shows the paper's findings (section 5), by the issue's criteria.
+"""The shipped example reproduces the paper's findings (section 5), judged by the peaks.
 
 The three run-ups take ~15 s together, so they are run once per module. The convergence checks
 (tolerances tenfold tighter, kappa tenfold larger) need three more runs each and are marked slow;
@@ -48,35 +48,51 @@ def test_example_values_are_documented():
 
 
 def test_the_rotor_passes_a_forward_critical_speed_near_the_campbell_prediction(numbers):
-    # 90 degrees of phase lag in the 1 A case, against the Campbell forward critical speed
+    # supplementary: 90 degrees of phase lag in the 1 A case, against the Campbell forward
+    # critical speed (measured 1.4 %)
     assert numbers["resonance_vs_campbell"] < 0.10
     ramp = example.speed_example()
     assert ramp.omega_start < numbers["resonance_speed_rad_per_s"] < ramp.omega_end
 
 
-def test_the_peak_speed_criterion_is_reported_beside_the_phase_criterion(cases, numbers):
+def test_the_campbell_finding_is_judged_by_the_peak_speed(cases, numbers):
     # the largest 1 A orbit comes after the critical speed (damping and the sweep rate push it
-    # up, 234 against 198 rad/s): reported, not required within 10 %
+    # up, 234 against 198 rad/s): on the paper rig this finding fails by the peak (a
+    # reproduction: no margin asked), while its lag passes 90 degrees at the critical speed
     peak_speed = example.peak(cases["1A"])["peak_amplitude_speed_rad_per_s"]
     assert numbers["peak_amplitude_speed_low_rad_per_s"] == peak_speed
-    critical = numbers["nearest_forward_critical_rad_per_s"]
+    critical = numbers["critical_rad_per_s"]
     assert numbers["peak_vs_campbell"] == pytest.approx(abs(peak_speed - critical) / critical)
     assert critical < peak_speed < example.speed_example().omega_end
+    assert example.verdicts(numbers)["campbell"] == "fails"
 
 
-def test_2A_gives_a_smaller_peak_amplitude_and_a_larger_transmitted_force(numbers):
+def test_2A_gives_a_smaller_peak_and_a_larger_force_at_top_speed(numbers):
+    # measured 0.761 and 1.169 (the issue's 1.17)
     assert numbers["peak_amplitude_ratio_high_to_low"] < 1.0
-    assert numbers["peak_force_ratio_high_to_low"] > 1.0
+    assert numbers["top_speed_force_ratio_high_to_low"] > 1.0
+    # the damper force at B2 alone beside the total, near the critical speed and at top speed
+    forces = numbers["forces"]
+    assert all(f[k] > 0 for f in forces.values() for k in (
+        "near_critical_damper_B2_N", "near_critical_transmitted_N", "top_speed_damper_B2_N",
+        "top_speed_transmitted_N"))
+    # the issue's figures: at top speed the 2 A damper force at B2 exceeds the 1 A one by more
+    # than the total does (1.30 against 1.17)
+    assert forces["high"]["top_speed_damper_B2_N"] > forces["low"]["top_speed_damper_B2_N"]
 
 
-def test_controlled_current_keeps_the_2A_peak_and_the_1A_force(numbers):
-    assert abs(numbers["peak_amplitude_ratio_controlled_to_high"] - 1.0) < 0.15
+def test_controlled_current_keeps_the_2A_band_peak_and_the_1A_force(numbers):
+    # in the band the controlled case runs at 2 A: its band peak is the 2 A one (rho = 1 to
+    # the integrator's tolerance, measured 1 - 6e-7)
+    assert numbers["control_band_share"] == pytest.approx(1.0, abs=1e-3)
     assert numbers["force_difference_controlled_vs_low_away"] < 0.10
     assert numbers["samples_away_from_window"] > 1000   # both sides of the window are compared
 
 
-def test_findings_hold_summarises_the_criteria(numbers):
-    assert all(example.findings_hold(numbers).values())
+def test_every_finding_but_the_campbell_one_holds_on_the_paper_rig(numbers):
+    verdicts = example.verdicts(numbers)
+    assert set(verdicts) == set(example.FINDINGS)
+    assert {k for k, v in verdicts.items() if v != "holds"} == {"campbell"}
 
 
 def test_the_films_stay_open_and_the_backward_critical_speed_is_not_excited(cases):

@@ -112,3 +112,13 @@ def test_speed_range_refuses_a_bad_end_time(t_end):
     with pytest.raises(DynamicsError) as error:
         SineRamp(50.0, 400.0, 0.2, 1.5).speed_range(t_end)
     assert error.value.field == "t_end"
+
+
+def test_the_sine_ramp_scalar_path_equals_its_array_methods():
+    from dynamics.rotor.profiles import SineRamp
+    ramp = SineRamp(50.0, 400.0, 0.3, 3.0, phi_T0=0.2)
+    t = np.concatenate(([0.0, 0.3, 3.3], np.linspace(0.0, 4.0, 97)))
+    arrays = np.array([ramp.omega_at(t), ramp.epsilon_at(t), ramp.angle_at(t)])
+    scalars = np.array([ramp.state_at(float(x)) for x in t]).T
+    # the same formulas, math's libm against numpy's: a few ulps (angle up to ~1e3 rad)
+    np.testing.assert_allclose(scalars, arrays, rtol=1e-14, atol=1e-12)

@@ -1,14 +1,12 @@
-"""The realistic rig of examples/realistic.toml (issue 12 §3): a commercial MR fluid, saturating
-magnetics and the exact Bingham film. The paper's findings are judged by the amplitude peak
-(dynamics.example.findings_by_peak), each with the share of its bound left (the margin).
+"""The realistic rig of examples/realistic.toml (issues 12 and 21): a commercial MR fluid,
+saturating magnetics and the exact Bingham film. The paper's findings as the rotor's momentum
+balance allows them (dynamics.example.FINDINGS, judged by the amplitude peak, the force at the
+top-speed hold) each hold with at least a third of their bound left (the margin), at the
+nominal imbalance and at +-10 % of it.
 
-What is asserted is what the rig shows, holding or failing: three findings hold (two with at
-least a third of their bound left, the Campbell one with less), two fail, and ±10 % on the
-imbalance changes no verdict. The two that fail are the force near the critical speed and the
-controlled peak inside its window; README "A realistic rig" gives the reason.
-
-The default run checks the design's premise on a quick calibration (about 15 s); the run-ups
-(a 65 s calibration, then 40 s per exact Bingham run-up of three cases) are marked slow.
+The default run checks the design's premise on a quick calibration (about 15 s) and the honest
+texts (the fluid caveat, the saved viscosity); the run-ups (a 25 s calibration, then about 25 s
+of CPU per set of three exact Bingham run-ups) are marked slow.
 """
 
 from pathlib import Path
@@ -17,23 +15,16 @@ import numpy as np
 import pytest
 
 import mrcal
-from dynamics import example
+from dynamics import InductionLaw, example
 from dynamics.film.yield_stress import MRF_132DG_VISCOSITY
 from mrcal.config.schema.dynamics import build_cases, fluid_viscosity
-from mrcal.report.findings import BACKWARD_SHARE, findings, whirl_components
+from mrcal.report.findings import findings
 from mrcal.stages.calibrate import CalibrateOptions, calibrate
 from mrcal.stages.simulate import simulate
 
 REALISTIC = Path(__file__).parents[1] / "examples" / "realistic.toml"
 
-# the verdicts by the peak on this rig (exact Bingham film, nominal imbalance and ±10 %)
-VERDICTS = {
-    "low_current_peak_within_10_percent_of_campbell": True,
-    "high_current_smaller_peak_amplitude": True,
-    "high_current_larger_force_near_critical": False,
-    "controlled_peak_in_window_within_15_percent_of_high": False,
-    "controlled_force_matches_low_away_within_10_percent": True,
-}
+MARGIN = 1 / 3     # the issue's: every finding keeps at least a third of its bound
 
 
 def realistic(**values):
@@ -50,6 +41,28 @@ def test_the_realistic_rig_is_the_documented_design():
     assert sweep["film_min"] < clearance < sweep["film_max"]     # inside the calibrated films
     # the paper rig stays the default
     assert mrcal.Study.default().si("damper")["model"] == "bilinear"
+
+
+def test_the_fluid_caveat_describes_the_yield_stress_law_the_run_used():
+    from mrcal.report.page import fluid_caveat
+    text = fluid_caveat(realistic(), None)
+    # MRF-132DG's curve gives 28 kPa at 0.5 T (issue 21; 27.9 kPa on the table's 0.1 T rows,
+    # whose zero-field row drops the fit's 0.14 kPa offset), not the paper rig's k_tau B^2
+    assert "MRF-132DG" in text and "27.9 kPa at 0.5 T" in text and "k_tau" not in text
+    assert "0.112 Pa s" in text
+    paper = fluid_caveat(mrcal.Study.default(), None)
+    assert "k_tau = 150 Pa/T²" in paper and "0.33 Pa s" in paper
+
+
+def test_the_saved_configuration_shows_the_viscosity_the_run_used(tmp_path):
+    from mrcal.io.provenance import write_run_info
+    study = realistic()
+    write_run_info(tmp_path, study)
+    saved = mrcal.Study.from_toml(tmp_path / "config.toml")
+    assert saved.si("fluid")["viscosity"] == MRF_132DG_VISCOSITY == fluid_viscosity(study)
+    # the run it describes is the same run
+    assert fluid_viscosity(saved) == fluid_viscosity(study)
+    assert build_cases(saved, InductionLaw.paper()).damper.viscosity == MRF_132DG_VISCOSITY
 
 
 def _yield_force(damper, current):
@@ -93,11 +106,9 @@ def law():
     return calibrate(realistic()).law
 
 
-def _by_peak(runs, study):
-    current = study.si("current")
-    names = (f"{current['low']:g}A", f"{current['high']:g}A", "controlled")
-    roles = dict(zip(("1A", "2A", "controlled"), (runs[n].columns for n in names)))
-    return roles, runs.summary["findings_by_peak"], runs.summary["findings_by_peak_margins"]
+def _margins(runs):
+    assert all(case.summary["complete"] for case in runs.values())
+    return runs.summary["findings_margins"], runs.summary["findings_verdicts"]
 
 
 @pytest.fixture(scope="module")
@@ -107,45 +118,37 @@ def nominal(law):
 
 
 @pytest.mark.slow
-def test_the_findings_by_the_peak_with_their_margins(nominal):
-    study, runs = nominal
-    assert all(case.summary["complete"] for case in runs.values())
-    roles, numbers, margins = _by_peak(runs, study)
-    assert runs.summary["findings_by_peak_hold"] == VERDICTS
-    # measured margins (share of the bound left): Campbell +0.17 (peak 8.3 % above 198.5 rad/s),
-    # peak ratio +0.64 (0.355), away +0.99 (0.08 %); force near the critical -0.60 (0.400),
-    # controlled peak at 370 rad/s, after the window (ratio 1.27)
-    assert margins["low_current_peak_within_10_percent_of_campbell"] > 0.1
-    assert margins["high_current_smaller_peak_amplitude"] >= 1 / 3
-    assert margins["controlled_force_matches_low_away_within_10_percent"] >= 1 / 3
-    assert numbers["near_critical_force_ratio_high_to_low"] < 2 / 3
-    assert numbers["controlled_peak_in_window"] is False
-    assert numbers["controlled_peak_speed_rad_per_s"] > study.si("current")["control_speeds"][3]
-    # the backward critical speed has no influence: backward whirl < 10 % of the forward one,
-    # with at least a third of the bound left (measured 3.7 %)
-    low = roles["1A"]
-    forward, backward = whirl_components(low, 2 * np.pi / low["omega_rad_per_s"].min())
-    assert backward.max() / forward.max() <= (1 - 1 / 3) * BACKWARD_SHARE
+def test_every_finding_holds_with_a_third_of_its_bound_left(nominal):
+    _, runs = nominal
+    margins, verdicts = _margins(runs)
+    assert set(margins) == set(example.FINDINGS)
+    # measured (nominal): Campbell 0.48 (the peak 5.2 % above 198.5 rad/s), amplitude 0.67,
+    # force 0.70 (1.70 at the top-speed hold), control band 0.97, band against the high peak
+    # 7.6, control overall 0.58, away 0.995, backward 0.63
+    low = {k: m for k, m in margins.items() if not m >= MARGIN}
+    assert not low, f"findings with less than a third of their bound left: {low}"
+    assert set(verdicts[k] for k in example.FINDINGS) == {"holds"}
 
 
 @pytest.mark.slow
-def test_the_report_states_the_findings_by_the_peak_with_their_margins(nominal, tmp_path):
+def test_the_report_states_every_finding_with_its_margin(nominal, tmp_path):
     _, runs = nominal
     runs.save(tmp_path / "simulate")
-    sentences = [s for s in findings(tmp_path) if s.startswith("By the peak")]
-    assert len(sentences) == len(VERDICTS)
-    for sentence, holds in zip(sentences, VERDICTS.values()):
-        assert ("**holds**" in sentence) == holds and "margin" in sentence
+    sentences = findings(tmp_path)
+    for f in example.FINDINGS.values():
+        sentence = next(s for s in sentences if s.startswith(f"“{f.claim}”"))
+        assert "**holds**" in sentence and "margin +" in sentence
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("scale", [0.9, 1.1])
-def test_ten_percent_on_the_imbalance_changes_no_finding(law, scale):
-    # measured: at 0.9 the Campbell margin is +0.14, at 1.1 +0.19; the others move by < 0.1
+def test_ten_percent_on_the_imbalance_keeps_every_margin(law, scale):
+    # measured: at 0.9 the worst margin is ..., at 1.1 ...
     e = realistic().si("rotor")["eccentricity"]
     study = realistic(**{"rotor.eccentricity_um": scale * e * 1e6})
-    runs = simulate(study, law)
-    assert runs.summary["findings_by_peak_hold"] == VERDICTS
+    margins, _ = _margins(simulate(study, law))
+    low = {k: m for k, m in margins.items() if not m >= MARGIN}
+    assert not low, f"at {scale} x the imbalance: {low}"
 
 
 @pytest.mark.slow

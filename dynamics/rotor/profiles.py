@@ -157,6 +157,19 @@ class SineRamp:
         after = np.maximum(t - self.ramp_start - self.ramp_duration, 0.0)
         return self.phi_T0 + self.omega_start * t + ramp + d * after
 
+    def state_at(self, t):
+        """(omega rad/s, epsilon rad/s^2, phi_T rad) at one time ``t`` (s), as floats: the
+        same formulas as the array methods in scalar arithmetic, for the integrators, which ask
+        for one time at every step (three numpy calls cost about 20 us, this 1 us)."""
+        d, duration = self.omega_end - self.omega_start, self.ramp_duration
+        tau = min(max((t - self.ramp_start) / duration, 0.0), 1.0)
+        cos, sin = math.cos(math.pi * tau), math.sin(math.pi * tau)
+        omega = self.omega_start + 0.5 * d * (1.0 - cos)
+        epsilon = 0.5 * d * math.pi / duration * sin if 0.0 < tau < 1.0 else 0.0
+        ramp = 0.5 * d * (tau * duration - duration / math.pi * sin)
+        after = max(t - self.ramp_start - duration, 0.0)
+        return omega, epsilon, self.phi_T0 + self.omega_start * t + ramp + d * after
+
     @property
     def end_time(self):
         """Time at which the ramp ends, s."""
@@ -275,6 +288,8 @@ class ConstantCurrent:
 
     def __call__(self, t, omega):
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
+        if isinstance(omega, float):          # one time of an integrator: no array
+            return float(self.current)
         return np.full_like(np.asarray(omega, dtype=float), self.current)
 
 

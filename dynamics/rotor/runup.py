@@ -107,9 +107,14 @@ def _profiles(system, t):
     last = system._last_profiles
     if last[0] == t:
         return last[1]
-    omega = float(system.speed.omega_at(t))
-    values = (omega, float(system.speed.epsilon_at(t)), float(system.speed.angle_at(t)),
-              float(system.current(t, omega)))
+    scalar = getattr(system.speed, "state_at", None)      # a profile's scalar path, if any
+    if scalar is not None:
+        omega, epsilon, angle = scalar(t)
+    else:
+        omega, epsilon, angle = (float(f(t)) for f in (system.speed.omega_at,
+                                                        system.speed.epsilon_at,
+                                                        system.speed.angle_at))
+    values = (omega, epsilon, angle, float(system.current(t, omega)))
     last[0], last[1] = t, values
     return values
 

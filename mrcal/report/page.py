@@ -287,8 +287,8 @@ def fluid_caveat(study, summary):
         text = (f"**Fluid:** yield-stress law {stress.name} (τ_y(B) tabulated on {b.size} rows, "
                 f"linear between them: {half / 1e3:.3g} kPa at 0.5 T, {tau[-1] / 1e3:.3g} kPa "
                 f"from {b[-1]:g} T on, where it saturates)")
-        text += (f", from {COMMERCIAL_SOURCE}'s class of fluids." if stress.name == "MRF-132DG"
-                 else ".")
+        text += (", the published curve of a commercial fluid (dynamics/film/yield_stress.py "
+                 "names its source)." if stress.name == "MRF-132DG" else ".")
     text += f" Plastic viscosity {eta:.3g} Pa s."
     law = law_of_summary((summary or {}).get("law"))
     if law:

@@ -42,6 +42,13 @@ class FrictionSet:
     angles: np.ndarray
     limits: np.ndarray
 
+    def __post_init__(self):
+        # the directions' cosines and sines and D(e), once: gauge() runs at every step of a stuck
+        # journal and at every event test, with the same set while the journal stays put
+        cos, sin = np.cos(self.angles), np.sin(self.angles)
+        object.__setattr__(self, "_directions", (cos, sin))
+        object.__setattr__(self, "_resistance", -(self.limits[0] * cos + self.limits[1] * sin))
+
     @classmethod
     def of_film(cls, film, y, z, current, directions=DIRECTIONS):
         """The friction set of ``film`` (with ``plug_limit_forces``) with its journal at
@@ -53,7 +60,7 @@ class FrictionSet:
     @property
     def resistance(self):
         """D(e) = -F_0(e) . e, N, shape (n,): the largest force the film holds against e."""
-        return -(self.limits[0] * np.cos(self.angles) + self.limits[1] * np.sin(self.angles))
+        return self._resistance
 
     def gauge(self, force):
         """g(F) = max_e (-F . e) / D(e) (-) and the maximising direction (rad).
@@ -71,8 +78,8 @@ class FrictionSet:
             Direction of the slip that F starts, rad.
         """
         f = np.asarray(force, dtype=float)
-        d = self.resistance
-        push = -(f[0] * np.cos(self.angles) + f[1] * np.sin(self.angles))
+        d, (cos, sin) = self._resistance, self._directions
+        push = -(f[0] * cos + f[1] * sin)
         if not np.all(d > 0):
             return (0.0 if not np.any(f) else np.inf), float(np.arctan2(f[1], f[0]) + np.pi)
         ratio = push / d

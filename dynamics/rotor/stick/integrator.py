@@ -153,6 +153,8 @@ class StickSlipIntegration:
         self._grid = record_grid_size(self.t_end, settings.record_interval)
         self._counts = {"n_rhs": 0, "n_jac": 0, "n_steps": 0}
         self._events, self._wall = [], 0.0
+        # where each step is sampled for a journal slowing to the stick speed (both ends in)
+        self._fractions = np.linspace(0.0, 1.0, stick.samples_per_step + 2)
         self._atol = (self.mech.tolerance(settings) if hasattr(self.mech, "tolerance")
                       else tolerance_vector(system, settings))
         self._stuck_step = self._stuck_max_step()
@@ -378,7 +380,7 @@ class StickSlipIntegration:
     def _stick_time(self, i, t_old, t_new, dense):
         """First time in the step at which slipping contact i slows to stick_velocity, or
         None."""
-        times = np.linspace(t_old, t_new, self.stick.samples_per_step + 2)
+        times = t_old + (t_new - t_old) * self._fractions
         n, limit = self.mech.n_dof, self.stick.stick_velocity
         speeds = np.hypot(*(self.mech.maps[i] @ dense(times)[n:]))
         below = np.flatnonzero(speeds[1:] <= limit)

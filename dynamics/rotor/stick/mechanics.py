@@ -86,6 +86,8 @@ class RotorOnFilms:
 
     def speed(self, t):
         """omega (rad/s), epsilon (rad/s^2), rotation angle (rad) and current (A) at ``t``."""
+        if np.ndim(t) == 0:
+            return _profiles(self.runup, float(t))      # floats, kept for the last time
         s = self.runup.speed
         omega = np.asarray(s.omega_at(t), dtype=float)
         current = np.asarray(self.runup.current(t, omega), dtype=float)
