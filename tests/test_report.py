@@ -57,6 +57,7 @@ def report(quick_run):
     ("“A” **does not hold**: x = 2.", "verdict-fails", "✘"),
     ("“A” **cannot be assessed**: no run-up.", "verdict-unknown", "?"),
     ("“A” **holds** but “B” **does not hold**.", "verdict-fails", "✘"),
+    ("“A” **marginal**: margin +0.01.", "verdict-marginal", "≈"),
     ("no verdict here", None, ""),
 ])
 def test_the_verdict_is_read_from_the_sentence(sentence, css, symbol):
@@ -77,12 +78,42 @@ def test_findings_render_with_their_class_symbol_and_link():
 # --------------------------------------------------------------------------- the run's report
 
 
+def _verdict_block(text):
+    """The HTML from the verdict heading to the next h2."""
+    start = text.index('<h2 id="verdict">')
+    return text[start:text.index("<h2", start + 1)]
+
+
+def verdict_block_checks(text):
+    """The verdict block is the first section, names every claim with a verdict, its measure,
+    bound and margin, defines the margin once, and gives the peaks of every case."""
+    from dynamics.example import FINDINGS
+    assert text.index("<h2") == text.index('<h2 id="verdict">')      # the first section
+    block = _verdict_block(text)
+    for f in FINDINGS.values():
+        row = next(r for r in block.split("<tr>") if html_text(f.claim) in r)
+        assert any(s in row for s in ("✔", "✘", "≈")) and html_text(f.bound.text()) in row
+    assert block.count("<strong>Margin</strong>") == 1
+    assert "peak orbit [µm]" in block and "damper B2 at top speed [N]" in block
+    assert "X1" in block and "Critical speeds" in block
+
+
+def html_text(text):
+    import html
+    return html.escape(text)
+
+
+def test_the_verdict_block_is_the_first_section_and_names_every_claim(report):
+    text, _ = report
+    verdict_block_checks(text)
+
+
 def test_contents_come_first_and_every_entry_has_its_target(report):
     text, page = report
     links = [a["href"] for tag, a in page.tags if tag == "a" and a.get("href", "").startswith("#")]
     assert links and all(href[1:] in page.ids for href in links)
     order = [text.index(f'id="{anchor}"') for anchor in
-             ("contents", "findings", "caveats", "figures", "files", "configuration")]
+             ("verdict", "contents", "findings", "caveats", "figures", "files", "configuration")]
     assert order == sorted(order)
     # the paper's figures in the paper's order
     figures = [a for a in ("fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11",
@@ -104,7 +135,7 @@ def test_every_finding_has_a_verdict_class_and_links_to_a_figure(report):
     items = [a for tag, a in page.tags if tag == "li" and "finding" in a.get("class", "")]
     assert len(items) >= 5
     classes = {a["class"].split()[1] for a in items}
-    assert classes <= {"verdict-holds", "verdict-fails", "verdict-unknown"}
+    assert classes <= {"verdict-holds", "verdict-fails", "verdict-unknown", "verdict-marginal"}
     targets = [a["href"][1:] for tag, a in page.tags if tag == "a" and a.get("class") == "to-figure"]
     assert len(targets) == len(items) and all(t in page.ids for t in targets)
 
@@ -197,6 +228,14 @@ def test_runup_titles_are_true_per_case_and_scales_are_shared(quick_run):
     assert "paper fig. 15" in titles["transmitted_force_B2_1A.png"]
     assert "paper fig. 16" in titles["transmitted_force_B2_2A.png"]
     assert "paper fig." not in titles["transmitted_force_B2_controlled.png"]
+    # figs. 15-16 plot what the paper plots: the damping force through damper B2, with the
+    # total force into the foundation there as the second line
+    fig15 = figures["transmitted_force_B2_1A.png"].axes[0]
+    assert "Damping force through damper B2" in fig15.get_title()
+    damper, total = (next(ln for ln in fig15.lines if ln.get_label() == label).get_ydata()
+                     for label in ("damper", "total: cage spring plus damper"))
+    np.testing.assert_array_equal(damper, -columns["1A"]["damper_force_y_B2_N"])
+    np.testing.assert_array_equal(total, columns["1A"]["transmitted_force_y_B2_N"])
     for stem in ("displacement", "transmitted_force_B2"):
         limits = {figures[f"{stem}_{n}.png"].axes[0].get_ylim() for n in names}
         assert len(limits) == 1
@@ -244,6 +283,7 @@ def test_the_report_renders_in_a_headless_browser(quick_run, tmp_path):
                          capture_output=True, text=True, timeout=120, check=True).stdout
     page = parse(dom)
     assert "contents" in page.ids and "findings" in page.ids
+    verdict_block_checks(dom)
     assert any("verdict-" in a.get("class", "") for tag, a in page.tags if tag == "li")
     images = [a["src"] for tag, a in page.tags if tag == "img"]
     assert len(images) >= 20

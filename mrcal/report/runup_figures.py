@@ -16,11 +16,16 @@ UM = 1e6  # m -> µm on the axes
 
 # Paper figure of each per-case plot, by the case's role (low current, high current, controlled).
 PAPER_NUMBER = {"displacement": (13, 14, 18), "transmitted_force_B2": (15, 16, None)}
+# (file stem, column, scale, y label, title, second line (column, scale, legend) or None). Figs.
+# 15-16 plot what the paper plots, the damping force through damper B2 (on the foundation: minus
+# the film force on the journal), with the total force into the foundation there (cage spring
+# plus damper) as a second line.
 QUANTITIES = (
     ("displacement", "y_m", UM, "horizontal displacement y [µm]",
-     "Rotor centre, horizontal displacement"),
-    ("transmitted_force_B2", "transmitted_force_y_B2_N", 1.0,
-     "force into the foundation at B2, y [N]", "Force transmitted at B2"),
+     "Rotor centre, horizontal displacement", None),
+    ("transmitted_force_B2", "damper_force_y_B2_N", -1.0,
+     "force into the foundation at B2, y [N]", "Damping force through damper B2",
+     ("transmitted_force_y_B2_N", 1.0, "total: cage spring plus damper")),
 )
 # Speeds of the orbit figure, as fractions of the first forward critical speed in the run-up.
 ORBIT_SPEED_FRACTIONS = (0.6, 1.0, 1.5)
@@ -47,12 +52,14 @@ def runup_figures(columns, critical_speeds):
     """
     figures = {"speed.png": figure_speed(next(iter(columns.values())))}
     roles = case_roles(columns)
-    for stem, key, scale, ylabel, title in QUANTITIES:
-        limit = 1.05 * max(np.abs(col[key]).max() * scale for col in columns.values())
+    for stem, key, scale, ylabel, title, second in QUANTITIES:
+        lines = [(key, scale)] + ([second[:2]] if second else [])
+        limit = 1.05 * max(np.abs(col[k] * f).max() for col in columns.values()
+                           for k, f in lines if k in col)
         for name, col in columns.items():
             number = PAPER_NUMBER[stem][roles[name]] if name in roles else None
             figures[f"{stem}_{name}.png"] = figure_case(col, key, scale, limit, ylabel,
-                                                        _title(title, name, number))
+                                                        _title(title, name, number), second)
     figures["current_vs_speed.png"] = figure_current(columns)
     figures["overlay.png"] = figure_overlay(columns, critical_speeds)
     orbits = figure_orbits(columns, critical_speeds)
@@ -66,10 +73,17 @@ def _title(text, case, number):
     return f"{text}: {case.replace('A', ' A') if case[:-1].replace('.', '').isdigit() else case}{paper}"
 
 
-def figure_case(col, key, scale, limit, ylabel, title):
-    """One quantity of one case against time, on the y-range ``[-limit, limit]`` shared by all."""
+def figure_case(col, key, scale, limit, ylabel, title, second=None):
+    """One quantity of one case against time, on the y-range ``[-limit, limit]`` shared by all;
+    ``second`` = (column, scale, legend) draws a second quantity behind it."""
     fig, ax = subplots(figsize=(7, 3.5))
-    ax.plot(col["time_s"], col[key] * scale, lw=0.5)
+    if second and second[0] in col:
+        ax.plot(col["time_s"], col[second[0]] * second[1], lw=0.5, color="0.7",
+                label=second[2])
+        ax.plot(col["time_s"], col[key] * scale, lw=0.5, color="C0", label="damper")
+        ax.legend(loc="upper left", fontsize="small")
+    else:
+        ax.plot(col["time_s"], col[key] * scale, lw=0.5)
     ax.set_ylim(-limit, limit)
     _label(ax, "time [s]", ylabel, title)
     _speed_axis(ax, col)
