@@ -148,6 +148,7 @@ class StickSlipIntegration:
         x0 = np.zeros(2 * n) if state0 is None else np.asarray(state0, dtype=float)
         self._t, self._x = 0.0, x0.copy()
         self._stuck, self._band, self._sets = frozenset(), set(), {}
+        self._slipping_of = {}               # stuck set -> slipping flags per contact
         self._times, self._states, self._stuck_rec, self._hold_rec = [], [], [], []
         self._next_index = 1
         self._grid = record_grid_size(self.t_end, settings.record_interval)
@@ -182,7 +183,11 @@ class StickSlipIntegration:
         return float(np.hypot(*(self.mech.maps[i] @ x[n:])))
 
     def _slipping(self, stuck):
-        return np.array([i not in stuck for i in range(self.mech.n_contacts)])
+        found = self._slipping_of.get(stuck)
+        if found is None:
+            found = self._slipping_of[stuck] = np.array([i not in stuck
+                                                         for i in range(self.mech.n_contacts)])
+        return found
 
     def _rhs(self, t, x):
         self._counts["n_rhs"] += 1

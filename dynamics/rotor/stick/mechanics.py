@@ -29,6 +29,19 @@ def constraint_map(maps, stuck):
     return np.concatenate([maps[i] for i in sorted(stuck)], axis=0)
 
 
+def _constraint(system, stuck):
+    """(A, (A M^-1 A^T)^-1, M^-1 A^T) of the stuck set, kept on the system: A and M are
+    constant, and the integrator asks for the same few sets at every step."""
+    cache = system.__dict__.setdefault("_constraints", {})
+    key = frozenset(stuck)
+    found = cache.get(key)
+    if found is None:
+        a = constraint_map(system.maps, stuck)
+        m_inv_at = system.inverse_mass @ a.T
+        found = cache[key] = (a, np.linalg.inv(a @ m_inv_at), m_inv_at)
+    return found
+
+
 def hold_forces(system, stuck, free_acceleration):
     """Film forces that keep the stuck journals at rest, N, shape (len(stuck), 2[, m]).
 
@@ -36,8 +49,8 @@ def hold_forces(system, stuck, free_acceleration):
     on the journals gives q'' = a_free + M^-1 A^T lam with A q'' = 0 (A is constant):
     lam = -(A M^-1 A^T)^-1 A a_free.
     """
-    a = constraint_map(system.maps, stuck)
-    lam = -np.linalg.solve(a @ system.inverse_mass @ a.T, a @ free_acceleration)
+    a, inverse, _ = _constraint(system, stuck)
+    lam = -(inverse @ (a @ free_acceleration))
     return lam.reshape((len(stuck), 2) + lam.shape[1:])
 
 
@@ -45,12 +58,10 @@ def constrained_acceleration(system, stuck, free_acceleration):
     """q'' with the stuck journals held at rest, shape of ``free_acceleration``."""
     if not stuck:
         return free_acceleration
-    a = constraint_map(system.maps, stuck)
+    a, inverse, m_inv_at = _constraint(system, stuck)
     if a.shape[0] >= system.n_dof:      # every coordinate locked: at rest exactly (no round-off
         return np.zeros_like(free_acceleration)   # drift, whose phase would be noise)
-    lam = hold_forces(system, stuck, free_acceleration).reshape((a.shape[0],)
-                                                               + free_acceleration.shape[1:])
-    return free_acceleration + system.inverse_mass @ a.T @ lam
+    return free_acceleration - m_inv_at @ (inverse @ (a @ free_acceleration))
 
 
 def velocity_change(system, stuck, contact_velocity):
@@ -130,7 +141,7 @@ class RotorOnFilms:
         """``acceleration`` at one time by the compiled right-hand side; None on a bad state
         (the numpy path then raises with its message)."""
         rotor, kinds, p1, rule1, p2, rule2 = self.runup._compiled
-        kinds = np.where(slipping, kinds, kernel.NO_DAMPER)
+        kinds = self._kinds(kinds, slipping)
         x = np.asarray(x, dtype=float)
         states = np.ascontiguousarray(x.reshape(2 * self.n_dof, -1))
         out = np.empty_like(states)
@@ -138,6 +149,15 @@ class RotorOnFilms:
                             states, out) != kernel.OK:
             return None
         return out[self.n_dof:].reshape((self.n_dof,) + x.shape[1:])
+
+    def _kinds(self, kinds, slipping):
+        """The kernel's support kinds with the stuck supports as NO_DAMPER (kept per set)."""
+        cache = self.__dict__.setdefault("_kinds_of", {})
+        key = tuple(bool(s) for s in slipping)
+        found = cache.get(key)
+        if found is None:
+            found = cache[key] = np.where(slipping, kinds, kernel.NO_DAMPER)
+        return found
 
     def friction_set(self, i, t, x):
         """The friction set of support i with its journal at rest at state ``x``, time ``t``."""
@@ -149,8 +169,8 @@ class RotorOnFilms:
     def set_key(self, i, t, x):
         """What the friction set of contact i depends on: its journal position (m) and the
         current (A); a set is reused while these stay the same to ``SET_TOLERANCE``."""
-        y, z, _, _ = journal_motion(self.runup.rotor, x)
-        return np.array([y[i], z[i], float(self.speed(t)[3])])
+        y, z = self.maps[i] @ x[:self.n_dof]          # (y_i, z_i) = T_i q
+        return np.array([y, z, float(self.speed(t)[3])])
 
     def key_scale(self, i):
         """Scale of ``set_key`` (m, m, A) for its tolerance."""
