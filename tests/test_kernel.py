@@ -8,7 +8,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from dynamics import FilmContactError, LinearDamper, damper_example, rotor_example
+from dynamics import (FilmContactError, InductionLaw, LinearDamper, damper_example,
+                      rotor_example)
 from dynamics.film.law import TabulatedLaw
 from dynamics.film.rheology import BilinearBingham, Bingham, compiled_nu
 from dynamics.film.yield_stress import mrf_132dg
@@ -48,6 +49,9 @@ class Delegate:
 
     def tau_y(self, b):
         return self.law.tau_y(b)
+
+    def summary(self):
+        return self.law.summary()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -168,3 +172,20 @@ def test_compiled_rhs_raises_film_contact():
     x[0] = compiled.dampers[0].clearance
     with pytest.raises(FilmContactError):
         rhs(compiled, 0.0, x)
+
+
+def test_a_run_on_the_generic_path_says_so_in_one_log_line_naming_the_object(caplog):
+    import logging
+
+    import mrcal
+    from mrcal.stages.simulate import simulate
+    study = mrcal.Study.default().with_values({"current.cases": "low", "speed.end_time_s": 0.02})
+    law = Delegate(InductionLaw.paper())
+    with caplog.at_level(logging.INFO, logger="mrcal"):
+        simulate(study, law)
+    lines = [r.getMessage() for r in caplog.records if "generic" in r.getMessage()]
+    assert len(lines) == 1 and "induction law Delegate" in lines[0]
+    caplog.clear()
+    with caplog.at_level(logging.INFO, logger="mrcal"):
+        simulate(study)                                  # the paper law compiles: silent
+    assert not [r for r in caplog.records if "generic" in r.getMessage()]

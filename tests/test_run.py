@@ -62,10 +62,12 @@ def test_report_embeds_every_figure(quick_run):
     for heading in ("Findings", "Stages", "Configuration", "Mesh", "Magnetic field",
                     "B(h) table", "Fit against the paper", "Campbell diagram", "Run-up"):
         assert f"## {heading}" in markdown
-    # every finding holds on the paper rig, except by the amplitude peak (issue 12: its peak lies
-    # well above the critical speed and 2 A transmits less force near it); the realistic rig's
-    # verdicts by the peak are asserted in tests/test_realistic.py
-    judged = [line for line in markdown.splitlines() if "By the peak" not in line]
+    # every finding holds on the paper rig but the Campbell one, judged by the amplitude peak
+    # (issue 21: the 1 A peak lies well above the critical speed); the realistic rig's margins
+    # are asserted in tests/test_realistic.py
+    from dynamics.example import FINDINGS
+    campbell = FINDINGS["campbell"].claim
+    judged = [line for line in markdown.splitlines() if campbell not in line]
     assert "**assumed**" in markdown and "does not hold" not in "\n".join(judged)
 
 
