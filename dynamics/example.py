@@ -286,8 +286,8 @@ FINDINGS = {f.key: f for f in (
     Finding("campbell", "The forward critical speed is passed where the Campbell diagram "
             "predicts", "peak_vs_campbell", "distance of the low-current peak speed from the "
             "forward critical speed (relative)", Bound(0.10)),
-    Finding("amplitude", "More current gives a smaller vibration", "peak_amplitude_ratio_high_to_low",
-            "peak orbit, high / low current", Bound(1.0)),
+    Finding("amplitude", "More current gives a smaller vibration",
+            "peak_amplitude_ratio_high_to_low", "peak orbit, high / low current", Bound(1.0)),
     Finding("force", "More current increases the force transmitted into the foundation",
             "top_speed_force_ratio_high_to_low", "largest transmitted force (spring plus damper, "
             "the larger support) over the top-speed hold, high / low current",

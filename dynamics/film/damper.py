@@ -52,13 +52,14 @@ error was 3.7e-4 at 0.95 c, 8.5e-2 at 0.99 c and 1.7 at 0.999 c (Bingham; biline
 Implementation: when the rheology, the induction law and the yield-stress law each have a
 compiled form (their ``compiled()`` methods, :mod:`dynamics.film.compiled_laws`: the built-in
 rheologies, the paper's and the tabulated law, the quadratic and the tabulated yield stress), the
-force is the compiled kernel :func:`dynamics.film.kernel.mr_force`, one loop per state (measured 13-15 us a state for Bingham, 19 us for the bilinear film, kappa 1e3,
-with its onset-mapped rule, 44 us with the ladders it replaced, on a shared 2-core machine:
+force is the compiled kernel :func:`dynamics.film.kernel.mr_force`, one loop per state (measured
+13-15 us a state for Bingham, 19 us for the bilinear film, kappa 1e3, with its onset-mapped
+rule, 44 us with the ladders it replaced, on a shared 2-core machine:
 benchmarks/bench_damper.py). Any other rheology or law (a new Python class) takes the generic
-path (:attr:`ShortMRDamper.generic_path` says why, naming the object): the same compiled quadrature (``quadrature.panel_nodes``, ``quadrature.onset_rule``)
-places the panels, the same false-position steps (``quadrature.illinois_steps``) refine the
-roots, and the rheology's own array methods give the drops, margins and loads, on all states at
-once.
+path (:attr:`ShortMRDamper.generic_path` says why, naming the object): the same compiled
+quadrature (``quadrature.panel_nodes``, ``quadrature.onset_rule``) places the panels, the same
+false-position steps (``quadrature.illinois_steps``) refine the roots, and the rheology's own
+array methods give the drops, margins and loads, on all states at once.
 """
 
 import dataclasses

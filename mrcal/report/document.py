@@ -7,8 +7,8 @@ request off the page.
 
 Headings and figures with an ``anchor`` get an ``id``; a :class:`Contents` block lists the
 anchored headings. A :class:`Finding` is styled by the verdict its sentence states ("holds",
-"does not hold", "cannot be assessed", "marginal"), with a colour, a symbol and a class, so that it reads in
-greyscale too.
+"does not hold", "cannot be assessed", "marginal"), with a colour, a symbol and a class, so that
+it reads in greyscale too.
 """
 
 import base64
@@ -178,7 +178,6 @@ li.verdict-unknown .symbol { color: #9a6700; }
 li.verdict-marginal { border-left: 0.4rem dotted #8250df; background: #f5f0fd; }
 li.verdict-marginal .symbol { color: #8250df; }
 strong.verdict-marginal { color: #8250df; }
-section.verdict { border: 2px solid #444; padding: 0.2rem 1rem 0.6rem; margin: 1rem 0; }
 strong.verdict-holds { color: #1a7f37; }
 strong.verdict-fails { color: #b31d28; text-decoration: underline; }
 strong.verdict-unknown { color: #9a6700; font-style: italic; }

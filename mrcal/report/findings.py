@@ -9,6 +9,7 @@ import numpy as np
 from dynamics.example import FINDINGS, MARGINAL, whirl_components  # noqa: F401 (re-exported)
 from mrcal.io.output import read_csv, read_json
 from mrcal.stages.compare import TARGET as TARGET_FIT  # bound on |X - X_paper| / X_paper
+
 BACKWARD_SHARE = FINDINGS["backward"].bound.limit  # backward whirl below 10 % of the forward
 
 
@@ -20,7 +21,6 @@ def _verdict(flag):
     if flag is None:
         raise Unassessable("its criterion could not be evaluated")
     return "**holds**" if flag else "**does not hold**"
-
 
 
 def _number(numbers, key):
@@ -164,7 +164,8 @@ def _case_labels(summary):
 def verdict_rows(summary):
     """``(symbol and verdict, claim, measure, value, bound, margin)`` of every run-up finding."""
     numbers = summary["findings"]
-    verdicts, margins = summary.get("findings_verdicts") or {}, summary.get("findings_margins") or {}
+    verdicts = summary.get("findings_verdicts") or {}
+    margins = summary.get("findings_margins") or {}
     rows = []
     for key, f in FINDINGS.items():
         v, value, margin = verdicts.get(key), numbers.get(f.measure), margins.get(key)
@@ -180,8 +181,8 @@ def _why(key, numbers, labels):
     forces = numbers.get("forces") or {}
     um = lambda m: f"{1e6 * m:.0f} µm"  # noqa: E731 -- a short local formatter
     if key == "campbell":
-        return (f"the {low} peak comes at {numbers['peak_amplitude_speed_low_rad_per_s']:.0f} rad/s, "
-                f"{100 * numbers['peak_vs_campbell']:.0f} % from the critical speed "
+        return (f"the {low} peak comes at "
+                f"{numbers['peak_amplitude_speed_low_rad_per_s']:.0f} rad/s, {100 * numbers['peak_vs_campbell']:.0f} % from the critical speed "
                 f"{numbers['critical_rad_per_s']:.0f} rad/s: the sweep rate and the films' "
                 "damping push an amplitude peak above the natural frequency (its orbit lag "
                 "passes 90° at " + (f"{numbers['resonance_speed_rad_per_s']:.0f} rad/s)"
@@ -264,7 +265,8 @@ def _runup(out):
     if summary is None:
         return []
     numbers = summary["findings"]
-    verdicts, margins = summary.get("findings_verdicts") or {}, summary.get("findings_margins") or {}
+    verdicts = summary.get("findings_verdicts") or {}
+    margins = summary.get("findings_margins") or {}
     labels = _case_labels(summary)
 
     def sentence(key, f):

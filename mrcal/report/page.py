@@ -3,8 +3,9 @@
 Everything in it is read back from the stage folders, so the report shows exactly what the
 stages wrote; the findings and the caveats are generated from those numbers. Order: the verdict
 block (one line per finding, why each failing one fails, the fitted constants, the critical
-speeds and the peaks), contents, findings, caveats, the figures in the paper's order (figs. 4-18, then the overlay and the orbits),
-the files of the run, the stages, and the configuration at the end, collapsed.
+speeds and the peaks), contents, findings, caveats, the figures in the paper's order (figs.
+4-18, then the overlay and the orbits), the files of the run, the stages, and the configuration
+at the end, collapsed.
 """
 
 import dataclasses
@@ -313,8 +314,8 @@ def _quadratic_fluid(k_tau):
         against = f"about {k_tau / high:.1f} times stronger than"
     else:
         against = "within the range of"
-    return (f"**Fluid:** k_tau = {k_tau:.3g} Pa/T² (τ_y = k_tau B²), {against} commercial fluids "
-            f"(k_tau ≈ {low:.0f}–{high:.0f} Pa/T², from {COMMERCIAL_SOURCE}).")
+    return (f"**Fluid:** k_tau = {k_tau:.3g} Pa/T² (τ_y = k_tau B²), {against} commercial "
+            f"fluids (k_tau ≈ {low:.0f}–{high:.0f} Pa/T², from {COMMERCIAL_SOURCE}).")
 
 
 def criteria_rows(summary):
