@@ -5,7 +5,7 @@ controlled current) and the magnetic data; every other number below is our assum
 its reason beside the value (``Value.reason``). The configuration schema (mrcal/schema/dynamics.py)
 takes its defaults from here, so the example and ``mrcal simulate`` cannot drift apart.
 
-What drives the findings (see :func:`findings` and tests/test_example.py):
+What drives the findings (:data:`FINDINGS`, judged by :func:`findings`; tests/test_example.py):
 
 - The yield force of the films against the imbalance force at the critical speed,
   m e_T omega_c^2 = 160 N. The yield force is set by k_tau, B(c, I)^2 from the law, and the film
@@ -19,8 +19,8 @@ What drives the findings (see :func:`findings` and tests/test_example.py):
   speed. It is the reason for the 1 mm clearance.
 - The cage stiffness and the mass, which put the forward critical speed (198 rad/s) mid-ramp, at
   half the top speed: the imbalance force at 400 rad/s is four times that at the critical speed.
-- The 2 A window of the controlled current (160-330 rad/s). It must last until the 1 A orbit
-  has come down to within 15 % of the 2 A peak.
+- The 2 A window of the controlled current (160-330 rad/s). It covers the critical band
+  (+-15 % of 198 rad/s) in which the control findings compare the peaks (:data:`FINDINGS`).
 """
 
 import dataclasses

@@ -117,3 +117,20 @@ def test_a_run_up_that_never_nears_the_critical_speed_gives_a_reason():
     assert "within 15%" in n["control_band_share_reason"]
     v = example.verdicts(n)
     assert v["control_band"] is None and "within 15%" in v["control_band_reason"]
+
+
+def test_each_failing_or_marginal_finding_gets_one_sentence_saying_why():
+    from mrcal.report.findings import verdict_rows, why_sentences
+    n = numbers(rig(high_top_force=15.0, controlled_height=3e-4))
+    summary = {"findings": n, "findings_verdicts": example.verdicts(n),
+               "findings_margins": example.margins(n),
+               "cases": {"1A": {}, "2A": {}, "controlled": {}}}
+    why = dict(why_sentences(summary))
+    failing = {example.FINDINGS[k].claim for k, v in summary["findings_verdicts"].items()
+               if v in ("fails", "marginal")}
+    assert set(why) == failing and len(failing) == 4     # force, two control-band, overall
+    force = why[example.FINDINGS["force"].claim]
+    assert "15 N at 2 A" in force and "21 N at 1 A" in force     # from the numbers
+    rows = verdict_rows(summary)
+    assert [r[1] for r in rows] == [f.claim for f in example.FINDINGS.values()]
+    assert rows[2][0].startswith("✘") and rows[5][0].startswith("≈")

@@ -192,9 +192,14 @@ def _why(key, numbers, labels):
                 f"{numbers['peak_amplitude_ratio_high_to_low']:.2f} times the {low} one")
     if key == "force":
         f_low, f_high = numbers["top_speed_force_low_N"], numbers["top_speed_force_high_N"]
-        return (f"at the top-speed hold the supercritical rotor spins about its centre of gravity "
-                f"whatever the current: it transmits {f_high:.0f} N at {high} against "
-                f"{f_low:.0f} N at {low}, set by the cage springs and the films' force there")
+        near = forces.get("high", {}).get("near_critical_transmitted_N")
+        held = numbers.get("imbalance_force_critical_N")
+        return (f"at the top-speed hold it transmits {f_high:.0f} N at {high} against "
+                f"{f_low:.0f} N at {low}: the supercritical rotor spins about its centre of "
+                "gravity whatever the current, and the films' yield force adds little to the "
+                "springs' force" + (f" (near the critical speed a held rotor transmits m e ω² = "
+                                    f"{held:.0f} N; {high} gives {near:.0f} N there)"
+                                    if held and near else ""))
     if key in ("control_band", "control_band_vs_high"):
         band = numbers.get("band_peaks_m") or {}
         return (f"within the critical band the controlled peak is {um(band.get('controlled', 0))} "

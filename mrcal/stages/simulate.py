@@ -285,9 +285,7 @@ def _findings(study, setup, cases, critical):
     roles = dict(zip(("1A", "2A", "controlled"), (cases[n].columns for n in names)))
     numbers = example.findings(roles, setup.speed, critical["forward_rad_per_s"], c["low"])
     rotor = study.si("rotor")
-    top = float(np.max(roles["2A"]["omega_rad_per_s"]))
-    numbers["imbalance_force_top_speed_N"] = rotor["mass"] * rotor["eccentricity"] * top**2
-    if numbers.get("critical_rad_per_s"):
+    if numbers.get("critical_rad_per_s"):    # what a held rotor transmits there, m e omega_c^2
         numbers["imbalance_force_critical_N"] = (rotor["mass"] * rotor["eccentricity"]
                                                  * numbers["critical_rad_per_s"] ** 2)
     return {"findings": numbers, "findings_margins": example.margins(numbers),
