@@ -13,8 +13,9 @@ kinds of event switch the set of stuck journals, each located on the solver's de
   slip at ``release_velocity`` in the direction the gauge names (the outer normal of the set).
 
 Each event restarts the solver. While any journal is stuck the steps are kept below
-``rotation_per_step`` of the rotor, so that a hold force turning with the imbalance cannot step
-over a release.
+``rotation_per_step`` of the rotor at the present speed (the solver restarts when the speed has
+grown by SPEED_HEADROOM), so that a hold force turning with the imbalance cannot step over a
+release.
 """
 
 import dataclasses
@@ -34,6 +35,7 @@ from dynamics.rotor.stick.mechanics import (RotorOnFilms, constrained_accelerati
 
 _IMPLICIT = ("Radau", "BDF", "LSODA")
 BAND_EXIT = 2.0   # speed (in stick velocities) above which a slipping journal leaves the band
+SPEED_HEADROOM = 1.25   # a stuck journal's solver keeps rotation_per_step up to 1.25 x its speed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -158,7 +160,8 @@ class StickSlipIntegration:
         self._fractions = np.linspace(0.0, 1.0, stick.samples_per_step + 2)
         self._atol = (self.mech.tolerance(settings) if hasattr(self.mech, "tolerance")
                       else tolerance_vector(system, settings))
-        self._stuck_step = self._stuck_max_step()
+        self._top_speed = self._top()
+        self._speed_cap = math.inf          # the speed the present solver's steps are kept for
         started = _time.perf_counter()
         self._settle(self._candidates(self._x))
         self._record_at(np.array([0.0]), self._x[:, None])
@@ -167,11 +170,20 @@ class StickSlipIntegration:
 
     # ------------------------------------------------------------------ set-up
 
-    def _stuck_max_step(self):
-        """Largest step while a journal is stuck: ``rotation_per_step`` at the top speed."""
+    def _top(self):
+        """The largest rotor speed of the run, rad/s."""
         times = np.linspace(0.0, self.t_end, 400)
-        top = float(np.max(np.abs(self.mech.speed(times)[0]))) if self.t_end > 0 else 0.0
-        return self.stick.rotation_per_step / top if top > 0 else math.inf
+        return float(np.max(np.abs(self.mech.speed(times)[0]))) if self.t_end > 0 else 0.0
+
+    def _stuck_max_step(self):
+        """Largest step while a journal is stuck: ``rotation_per_step`` at SPEED_HEADROOM times
+        the present speed (at most the top speed), which the solver is then kept for: a stuck
+        journal at 100 rad/s steps four times longer than at 400 rad/s."""
+        omega = abs(float(self.mech.speed(self._t)[0]))
+        self._speed_cap = min(self._top_speed,
+                              SPEED_HEADROOM * max(omega, 1e-3 * self._top_speed))
+        return (self.stick.rotation_per_step / self._speed_cap if self._speed_cap > 0
+                else math.inf)
 
     def _candidates(self, x):
         """Contacts at rest (speed <= stick_velocity) in state ``x``."""
@@ -212,7 +224,8 @@ class StickSlipIntegration:
 
     def _make_solver(self):
         method = getattr(_scipy, self.settings.method)
-        max_step = min(self.settings.max_step, self._stuck_step if self._stuck else math.inf)
+        max_step = min(self.settings.max_step,
+                       self._stuck_max_step() if self._stuck else math.inf)
         options = dict(rtol=self.settings.rtol, atol=self._atol, max_step=max_step)
         if self.settings.method in _IMPLICIT:
             options["jac"] = self._jacobian
@@ -343,13 +356,17 @@ class StickSlipIntegration:
         self._t, self._x = t_new, (self._solver.y.copy() if event is None else dense(t_new))
         self.mech.check(self._t, self._x)
         candidates = self._band_candidates()
+        restart = False
         if event is not None or candidates:
             before = self._stuck
             kind, contact = event if event is not None else (None, None)
             self._settle(candidates | ({contact} if kind == "stick" else set()),
                          release=contact if kind == "slip" else None)
-            if event is not None or self._stuck != before:
-                self._solver = self._make_solver()
+            restart = event is not None or self._stuck != before
+        # a stuck journal's steps follow the speed: restart when it has outgrown them
+        if restart or (self._stuck and abs(float(self.mech.speed(self._t)[0]))
+                       > self._speed_cap):
+            self._solver = self._make_solver()
         # a rejected journal stays tested until it is clearly slipping (twice the stick speed),
         # so that one slowing just above the stick speed is not taken for a new arrival
         self._band = {i for i in self._band if i not in self._stuck
