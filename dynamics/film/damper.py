@@ -205,6 +205,15 @@ class ShortMRDamper:
             return None
         return f"{' and '.join(missing)} {'has' if len(missing) == 1 else 'have'} no compiled form"
 
+    def compiled_support(self):
+        """(kernel.MR_DAMPER, parameters, rule) for the rotor kernel
+        (:func:`dynamics.film.kernel.rotor_rhs`), or None without a compiled kernel or for a
+        subclass that changes ``force``."""
+        arguments = self._kernel_arguments()
+        if arguments is None or type(self).force is not ShortMRDamper.force:
+            return None
+        return (kernel.MR_DAMPER, *arguments)
+
     def _kernel_arguments(self):
         """(parameters, (t, wt, samples far from, near contact)) for
         :func:`dynamics.film.kernel.mr_force`, or None when the rheology or the law has no

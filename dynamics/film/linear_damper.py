@@ -38,3 +38,12 @@ class LinearDamper:
         """Force on the journal (N) at displacement (y, z) (m) and velocity (vy, vz) (m/s)."""
         y, z, vy, vz = (np.asarray(a, dtype=float) for a in (y, z, vy, vz))
         return -self.damping * vy - self.stiffness * y, -self.damping * vz - self.stiffness * z
+
+    def compiled_support(self):
+        """(kernel.LINEAR_DAMPER, (damping, stiffness), no rule) for the rotor kernel, or None
+        for a subclass that changes ``force``."""
+        from dynamics.film import kernel
+        if type(self).force is not LinearDamper.force:
+            return None
+        rule = tuple(np.zeros(1) for _ in range(4))
+        return kernel.LINEAR_DAMPER, np.array([self.damping, self.stiffness]), rule

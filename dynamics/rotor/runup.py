@@ -1,8 +1,8 @@
 """A run-up: the rotor, its dampers, the speed and the current profile; the right-hand side.
 
 The right-hand side evaluates equations 15-18 for many states at once (shape (8, n)). When every
-support damper has a compiled kernel (a :class:`ShortMRDamper` with a built-in rheology, or a
-:class:`LinearDamper`) the right-hand side and its Jacobian are each ONE compiled call for both
+support damper has a compiled kernel (its ``compiled_support()``: a ShortMRDamper whose
+rheology and laws compile, or a LinearDamper) the right-hand side and its Jacobian are each ONE compiled call for both
 supports (:func:`dynamics.film.kernel.rotor_rhs`, :func:`dynamics.film.kernel.rotor_jacobian`);
 only the speed and current profiles are evaluated in Python. Any other damper (e.g. a wrapper
 that times the calls, a Python rheology) takes the generic path through its ``force``.
@@ -14,8 +14,6 @@ import numpy as np
 
 from dynamics.errors import DynamicsError, FilmContactError
 from dynamics.film import kernel
-from dynamics.film.damper import ShortMRDamper
-from dynamics.film.linear_damper import LinearDamper
 from dynamics.rotor.rigid import (RigidRotor, acceleration, generalized_support_force,
                                   imbalance_force, journal_motion)
 
@@ -67,18 +65,11 @@ class RunUp:
         return all(d is self.dampers[0] for d in self.dampers)
 
 
-_NO_RULE = tuple(np.zeros(1) for _ in range(4))
-
-
 def _compiled_damper(damper):
-    """(kind, parameters, rule) of a damper for :func:`kernel.rotor_rhs`, or None."""
-    if type(damper) is LinearDamper:
-        return kernel.LINEAR_DAMPER, np.array([damper.damping, damper.stiffness]), _NO_RULE
-    if type(damper) is ShortMRDamper:
-        arguments = damper._kernel_arguments()
-        if arguments is not None:
-            return kernel.MR_DAMPER, arguments[0], arguments[1]
-    return None
+    """(kind, parameters, rule) of a damper for :func:`kernel.rotor_rhs` (its
+    ``compiled_support()``), or None."""
+    method = getattr(damper, "compiled_support", None)
+    return method() if callable(method) else None
 
 
 def _compiled_arguments(rotor, dampers):
