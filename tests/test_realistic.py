@@ -5,7 +5,7 @@ top-speed hold) each hold with at least a third of their bound left (the margin)
 nominal imbalance and at +-10 % of it.
 
 The default run checks the design's premise on a quick calibration (about 15 s) and the honest
-texts (the fluid caveat, the saved viscosity); the run-ups (a 25 s calibration, then about 25 s
+texts (the fluid caveat, the saved viscosity); the run-ups (a 25 s calibration, then about 15 s
 of CPU per set of three exact Bingham run-ups) are marked slow.
 """
 
@@ -143,7 +143,8 @@ def test_the_report_states_every_finding_with_its_margin(nominal, tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("scale", [0.9, 1.1])
 def test_ten_percent_on_the_imbalance_keeps_every_margin(law, scale):
-    # measured: at 0.9 the worst margin is ..., at 1.1 ...
+    # measured: the worst margin is the Campbell one, 0.480 at 0.9 and 0.469 at 1.1 (nominal
+    # 0.482); the force margin moves most, 0.78 and 0.64
     e = realistic().si("rotor")["eccentricity"]
     study = realistic(**{"rotor.eccentricity_um": scale * e * 1e6})
     margins, _ = _margins(simulate(study, law))
