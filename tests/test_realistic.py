@@ -89,8 +89,8 @@ def test_the_films_slip_at_the_low_current_and_hold_at_the_high_one(quick_law):
     imbalance = rotor["mass"] * rotor["eccentricity"] * critical**2          # 118 N
     current = study.si("current")
     low, high = (_yield_force(setup.damper, current[k]) for k in ("low", "high"))
-    # measured 22.3 N and 169.6 N: the low-current films yield at a fifth of the imbalance
-    # force, the high-current ones hold 1.4 times it
+    # measured 13.5 N (3 mA) and 175 N (40 mA): the low-current films yield at a ninth of the
+    # imbalance force, the high-current ones hold 1.5 times it
     assert low < 0.25 * imbalance and high > 1.2 * imbalance
     # the paper's 1 A and 2 A would lock the films far beyond this rotor's imbalance (measured
     # 1660 N and 1865 N) and differ by 12 % only: the steel path saturates
