@@ -356,8 +356,13 @@ def whirl_components(columns, window_s):
 
 
 def _backward_share(low):
-    forward, backward = whirl_components(low, 2 * np.pi / max(float(low["omega_rad_per_s"].min()),
-                                                              1e-9))
+    """Largest backward whirl / largest forward whirl, averaged over one revolution at the
+    lowest speed (which the run must last)."""
+    t, slowest = low["time_s"], float(np.abs(low["omega_rad_per_s"]).min())
+    if not slowest > 0 or 2 * np.pi / slowest > t[-1] - t[0]:
+        raise _Missing("the run-up does not last one revolution at its lowest speed, over which "
+                       "the whirl components are averaged")
+    forward, backward = whirl_components(low, 2 * np.pi / slowest)
     if not forward.size or not forward.max() > 0:
         raise _Missing("the low-current run-up has no forward whirl to compare with")
     return float(backward.max() / forward.max())

@@ -288,8 +288,10 @@ def _findings(study, setup, cases, critical):
     if numbers.get("critical_rad_per_s"):    # what a held rotor transmits there, m e omega_c^2
         numbers["imbalance_force_critical_N"] = (rotor["mass"] * rotor["eccentricity"]
                                                  * numbers["critical_rad_per_s"] ** 2)
-    return {"findings": numbers, "findings_margins": example.margins(numbers),
-            "findings_verdicts": example.verdicts(numbers)}
+    verdicts = example.verdicts(numbers)
+    margins = example.margins(numbers)
+    margins.update({k: v for k, v in verdicts.items() if k.endswith("_reason")})  # beside a None
+    return {"findings": numbers, "findings_margins": margins, "findings_verdicts": verdicts}
 
 
 # --------------------------------------------------------------------------- command line
