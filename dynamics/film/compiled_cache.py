@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 
 HERE = Path(__file__).parent
-COMPILED_MODULES = ("bingham", "quadrature", "kernel")   # every module with cache=True jits
+COMPILED_MODULES = ("bingham", "quadrature", "compiled_laws", "kernel")   # every module with cache=True jits
 STAMP = "compiled_sources.sha256"
 COMPILE_NOTICE = ("compiling the damper kernel with numba (once, about 20 s; cached for the "
                   "next runs)")
