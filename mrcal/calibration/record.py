@@ -20,6 +20,8 @@ OPTIONAL = {
     "fit": {"primary": str, "linear": dict, "nonlinear": dict},
     "sweep": {"clearance_m": float, "film_thickness_range_m": list, "currents_A": list},
     "mesh": {"elements": float, "nodes": float, "dofs": float},
+    "inductance": {"per_unit_length": bool, "current_A": list, "flux_linkage_Wb": list,
+                   "apparent_H": list, "differential_H": list},
 }
 
 

@@ -21,6 +21,7 @@ from fem.linear_solver import factorized_solve
 from geometry import GeometryError
 from geometry.errors import mm
 from geometry.regions import BUILT_IN, FILM_NAME, film_thickness
+from mrcal.calibration.inductance import position_inductance
 from mrcal.io.progress import progress
 
 REFERENCE_CURRENT = 1.0  # A; the one solve that linear materials scale to every current
@@ -98,7 +99,10 @@ class PositionResult:
     current that was not swept (e.g. a figure's). ``problem`` (the fem.MagnetostaticProblem) is
     None after a parallel sweep; ``source`` (materials, density_per_ampere, solver) rebuilds it.
     ``linear_per_ampere`` (saturating materials) is the film means per ampere, T/A, with every
-    material at its initial permeability (see linear_reference).
+    material at its initial permeability (see linear_reference). ``inductance`` is the coil's
+    fem.CoilInductance at each solved current (mrcal.calibration.inductance).
+    ``eccentricity`` is the sweep's parameter of the position, m (the clearance in a
+    concentric sweep over it, mrcal.calibration.axisymmetric).
     """
 
     eccentricity: float
@@ -111,14 +115,16 @@ class PositionResult:
     time_post_s: float
     source: tuple = ()
     linear_per_ampere: dict = None
+    inductance: object = None
 
     def field(self, current):
         """The fem.FieldSolution at ``current`` (A)."""
         current = float(current)
         if current not in self.fields:
             if self.problem is None:
-                materials, density, solver = self.source
-                self.problem = MagnetostaticProblem(self.mesh, materials, density, solver=solver)
+                materials, density, solver, formulation = self.source
+                self.problem = MagnetostaticProblem(self.mesh, materials, density, formulation,
+                                                    solver=solver)
             nearest = min(self.fields, key=lambda i: abs(i - current), default=None)
             starts = {current: self.fields[nearest]} if nearest is not None else None
             self.fields.update(self.problem.solve_currents([current], REFERENCE_CURRENT, starts))
@@ -159,33 +165,39 @@ def solve_position(section, materials, spacing, eccentricity, currents, solver=f
     ``previous`` (PositionResults of the same section, nearest last) lend their system pattern
     and ordering (same topology) and, for saturating materials, Newton's starting points;
     ``tangents`` (fem.TangentFactors) their Newton factorisations as preconditioners.
+    The section's ``formulation`` (default fem.Planar) and ``position_name`` (default
+    "eccentricity") are used when it has them.
     """
     t0 = time.perf_counter()
     mesh = section.mesh_at(eccentricity, spacing)
     density = section.density_per_ampere
+    formulation = getattr(section, "formulation", None)
     t1 = time.perf_counter()
     previous = previous if section.shares_topology else ()
     problem = MagnetostaticProblem(
-        mesh, materials, density, solver=solver,
+        mesh, materials, density, formulation, solver=solver,
         system=previous[-1].problem.system if previous else None,
-        position=f"eccentricity {mm(eccentricity)}", tangents=tangents)
+        position=f"{getattr(section, 'position_name', 'eccentricity')} {mm(eccentricity)}",
+        tangents=tangents)
     fields = problem.solve_currents(currents, REFERENCE_CURRENT,
                                     starts=newton_starts(previous, eccentricity))
     t2 = time.perf_counter()
     means = {current: field.film_means() for current, field in fields.items()}
     linear = None if materials.is_linear else linear_film_means(
-        mesh, materials, density, solver, problem.system)
+        mesh, materials, density, solver, problem.system, formulation)
+    inductance = position_inductance(problem, fields)
     t3 = time.perf_counter()
     return PositionResult(eccentricity, mesh, problem, fields, means, t1 - t0, t2 - t1, t3 - t2,
-                          (materials, density, solver), linear)
+                          (materials, density, solver, formulation), linear, inductance)
 
 
-def linear_film_means(mesh, materials, density_per_ampere, solver=factorized_solve, system=None):
+def linear_film_means(mesh, materials, density_per_ampere, solver=factorized_solve, system=None,
+                      formulation=None):
     """``{film tag: mean |B| / I (T/A)}`` on ``mesh`` with every material at its initial
     permeability (``materials.linearised()``), from one linear solve at 1 A; ``system`` (of the
     same topology) lends its pattern and ordering."""
     problem = MagnetostaticProblem(mesh, materials.linearised(), density_per_ampere,
-                                   solver=solver, system=system)
+                                   formulation, solver=solver, system=system)
     field = problem.solve(REFERENCE_CURRENT)
     return {tag: b / REFERENCE_CURRENT for tag, (b, _) in field.film_means().items()}
 
@@ -318,6 +330,7 @@ def linear_reference(results, materials, solver=factorized_solve):
     for result in results:
         if result.linear_per_ampere is None:
             result.linear_per_ampere = linear_film_means(result.mesh, materials,
-                                                         result.source[1], solver)
+                                                         result.source[1], solver,
+                                                         formulation=result.source[3])
         means.append(result.linear_per_ampere)
     return means

@@ -1,7 +1,8 @@
 """``mrcal calibrate``: FEM sweep of the film thickness, B(h) table, fit of X1, X2, figures.
 
 :func:`calibrate` computes and writes nothing; :meth:`Calibration.save` writes into a folder:
-induction.csv, calibration.json (read by dynamics and ``mrcal simulate``), fit_residuals.csv,
+induction.csv, calibration.json (read by dynamics and ``mrcal simulate``; its ``inductance`` block
+is the coil's Psi(I) and inductances), fit_residuals.csv, inductance.csv,
 fig8_induction_vs_film.png, fig9_fit.png, flux_concentric_1A.png, flux_eccentric_2A.png,
 flux_film_zoom_2A.png, field_concentric_1A.vtu, field_eccentric_2A.vtu, config.toml and
 version.json; with ``materials.model = "nonlinear"`` also saturation_map_2A.png and
@@ -19,6 +20,7 @@ import numpy as np
 from dynamics import InductionLaw
 from mrcal.calibration import nonlinear
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
+from mrcal.calibration.inductance import SweepInductance
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing
 from mrcal.config.schema.drawing import check_sweepable
@@ -118,6 +120,12 @@ class Calibration:
         return InductionLaw(X1=self.X1, X2=self.X2) if self.is_linear else self.tabulated
 
     @property
+    def inductance(self):
+        """The coil's flux linkage, apparent and differential inductance at every position and
+        current (mrcal.calibration.inductance.SweepInductance; per metre of depth when planar)."""
+        return SweepInductance.of(self.positions)
+
+    @property
     def record(self):
         """The content of calibration.json (X1 in A/T, X2 in A/(T m))."""
         return calibration_record(self)
@@ -142,6 +150,7 @@ class Calibration:
             write_run_info(folder, self.study, argv)
             write_csv(folder / "induction.csv", self.table)
             write_csv(folder / "fit_residuals.csv", self.residuals())
+            write_csv(folder / "inductance.csv", self.inductance.columns())
             for name, position, current in (("field_concentric_1A.vtu", first, CONCENTRIC_CURRENT),
                                             ("field_eccentric_2A.vtu", last, ECCENTRIC_CURRENT)):
                 record_written(write_field_vtu(folder / name, position.mesh,
@@ -242,6 +251,7 @@ def calibration_record(calibration):
         "averaging": AVERAGING,
         **({"drawing": c.section.record()} if isinstance(c.section, Drawing) else {}),
         **_materials_record(c),
+        "inductance": c.inductance.record(),
         "config_hash": c.study.hash(*SECTIONS),
         "timings_s": {"mesh": sum(r.time_mesh_s for r in c.positions),
                       "assemble_and_solve": sum(r.time_solve_s for r in c.positions),

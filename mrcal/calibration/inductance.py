@@ -1,0 +1,112 @@
+"""The coil's flux linkage and inductance at every position and current of a sweep.
+
+Each sweep position asks fem for the coil's Psi(I), Psi / I and dPsi / dI at each current it
+solved (fem.coil_inductance, docs/theory.md §11.3), inside the worker that solved it, so that
+the problem (its large arrays) never crosses a process boundary. With linear materials the
+differential inductance equals the apparent one exactly (dPsi/dI = f1 . K^-1 f1 = Psi(1 A)),
+so no second factorisation is made. A planar model gives everything per metre of the cut's
+depth (Wb/m, H/m); an axisymmetric one for the whole ring (Wb, H).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fem import CoilInductance, coil_inductance
+from fem.inductance import flux_linkage
+
+
+def position_inductance(problem, fields):
+    """fem.CoilInductance of ``problem`` at each current (A) of ``fields`` (FieldSolutions)."""
+    currents = np.array(sorted(fields))
+    if not problem.is_linear:
+        return coil_inductance(problem, currents, fields)
+    psi = np.array([flux_linkage(problem, fields[i]) for i in currents])
+    return CoilInductance(currents, psi, psi / currents, psi / currents,
+                          problem.formulation.per_unit_length)
+
+
+@dataclass(frozen=True)
+class SweepInductance:
+    """Psi, Psi / I and dPsi / dI of the coil at every position (rows) and current (columns).
+
+    Attributes
+    ----------
+    formulation : str
+        "planar" or "axisymmetric".
+    per_unit_length : bool
+        True for the planar cut: values per metre of its depth (Wb/m, H/m); else Wb and H.
+    position : str
+        What the rows are: "eccentricity_m" (the eccentric sweep) or "clearance_m".
+    positions_m : ndarray, shape (n_positions,)
+    current_A : ndarray, shape (n_currents,)
+    flux_linkage_Wb, apparent_H, differential_H : ndarray, shape (n_positions, n_currents)
+        The whole winding's (all coil regions in series) flux linkage and inductances.
+    """
+
+    formulation: str
+    per_unit_length: bool
+    position: str
+    positions_m: np.ndarray
+    current_A: np.ndarray
+    flux_linkage_Wb: np.ndarray
+    apparent_H: np.ndarray
+    differential_H: np.ndarray
+
+    @classmethod
+    def of(cls, positions, position="eccentricity_m"):
+        """From the PositionResults of a sweep (each with its ``inductance``)."""
+        rows = [p.inductance for p in positions]
+        first = rows[0]
+        return cls("planar" if first.per_unit_length else "axisymmetric",
+                   bool(first.per_unit_length), position,
+                   np.array([p.eccentricity for p in positions]), np.asarray(first.current_A),
+                   *(np.array([getattr(r, k) for r in rows])
+                     for k in ("flux_linkage_Wb", "apparent_H", "differential_H")))
+
+    @property
+    def unit(self):
+        """Unit of the inductances: "H/m" (per metre of the planar cut's depth) or "H"."""
+        return "H/m" if self.per_unit_length else "H"
+
+    @property
+    def meaning(self):
+        """One phrase on what the numbers are per."""
+        return ("per metre of the planar cut's depth (both halves of the cut, every coil "
+                "region in series)" if self.per_unit_length else
+                "of the whole ring (every coil in series)")
+
+    def at(self, k=0):
+        """fem.CoilInductance of position ``k`` (0: the first, concentric or nominal)."""
+        return CoilInductance(self.current_A, self.flux_linkage_Wb[k], self.apparent_H[k],
+                              self.differential_H[k], self.per_unit_length)
+
+    def record(self):
+        """The ``inductance`` block of calibration.json (lists of floats)."""
+        unit, flux = self.unit, "Wb/m" if self.per_unit_length else "Wb"
+        return {"formulation": self.formulation, "per_unit_length": self.per_unit_length,
+                "meaning": self.meaning, "position": self.position,
+                "positions_m": self.positions_m.tolist(), "current_A": self.current_A.tolist(),
+                "flux_linkage_Wb": self.flux_linkage_Wb.tolist(),
+                "apparent_H": self.apparent_H.tolist(),
+                "differential_H": self.differential_H.tolist(),
+                "units": {"flux_linkage_Wb": flux, "apparent_H": unit,
+                          "differential_H": unit, "rows": self.position,
+                          "columns": "current_A"}}
+
+    def columns(self):
+        """One row per position and current, CSV columns with units."""
+        n, m = self.flux_linkage_Wb.shape
+        suffix = "_per_m" if self.per_unit_length else ""
+        return {self.position: np.repeat(self.positions_m, m),
+                "current_A": np.tile(self.current_A, n),
+                f"flux_linkage_Wb{suffix}": self.flux_linkage_Wb.ravel(),
+                f"apparent_inductance_H{suffix}": self.apparent_H.ravel(),
+                f"differential_inductance_H{suffix}": self.differential_H.ravel()}
+
+    def __repr__(self):
+        first = self.at(0)
+        return (f"SweepInductance({self.formulation}, {self.flux_linkage_Wb.shape[0]} positions x "
+                f"{self.current_A.size} currents; first position: L = "
+                f"{first.apparent_H[0]:.4g} {self.unit} at {first.current_A[0]:g} A, "
+                f"{first.apparent_H[-1]:.4g} at {first.current_A[-1]:g} A)")
