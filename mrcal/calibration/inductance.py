@@ -110,3 +110,63 @@ class SweepInductance:
                 f"{self.current_A.size} currents; first position: L = "
                 f"{first.apparent_H[0]:.4g} {self.unit} at {first.current_A[0]:g} A, "
                 f"{first.apparent_H[-1]:.4g} at {first.current_A[-1]:g} A)")
+
+
+@dataclass(frozen=True)
+class CoilFlux:
+    """Psi(I) of the whole coil from the FEM, for the R-L drive (dynamics.coil).
+
+    Attributes
+    ----------
+    source : str
+        Where it comes from, stated: the axisymmetric model, or the planar one times half the
+        mean turn length (an estimate: the cut shows each turn twice, top and bottom).
+    turns : int
+        The turns N of the coil model (geometry.turns): Psi per turn is Psi / N, so that
+        N dPsi_turn/dI is the FEM's dPsi/dI of the whole winding.
+    current_A : ndarray, shape (n + 1,)
+        From 0 A.
+    flux_linkage_Wb : ndarray, shape (n + 1,)
+        The whole winding's Psi, Wb, from 0.
+    """
+
+    source: str
+    turns: int
+    current_A: np.ndarray
+    flux_linkage_Wb: np.ndarray
+
+    @classmethod
+    def axisymmetric(cls, inductance, clearance, turns):
+        """From an axisymmetric SweepInductance, at the row nearest ``clearance`` (m)."""
+        k = int(np.argmin(np.abs(inductance.positions_m - clearance)))
+        where = f"{inductance.position.removesuffix('_m')} {inductance.positions_m[k] * 1e3:.3g} mm"
+        return cls._of(inductance, k, 1.0, f"axisymmetric FEM, {where}", turns)
+
+    @classmethod
+    def planar(cls, inductance, turn_length, turns):
+        """From a planar SweepInductance (per metre of depth), concentric row, times half the
+        mean turn length ``turn_length`` (m)."""
+        return cls._of(inductance, 0, turn_length / 2.0,
+                       f"planar FEM per metre of depth, concentric, times half the mean turn "
+                       f"length {turn_length:.4g} m: an estimate, the cut shows each turn twice",
+                       turns)
+
+    @classmethod
+    def _of(cls, inductance, k, scale, source, turns):
+        return cls(source, int(turns), np.concatenate(([0.0], inductance.current_A)),
+                   np.concatenate(([0.0], scale * inductance.flux_linkage_Wb[k])))
+
+    @property
+    def flux_per_turn_Wb(self):
+        """Psi / N, Wb: the rows of dynamics.coil.TabulatedFluxLinkage."""
+        return self.flux_linkage_Wb / self.turns
+
+    def record(self):
+        """calibration.json's ``coil_flux`` block."""
+        return {"source": self.source, "turns": self.turns,
+                "current_A": self.current_A.tolist(),
+                "flux_linkage_Wb": self.flux_linkage_Wb.tolist(),
+                "flux_per_turn_Wb": self.flux_per_turn_Wb.tolist(),
+                "apparent_H": (self.flux_linkage_Wb[1:] / self.current_A[1:]).tolist(),
+                "units": {"current_A": "A", "flux_linkage_Wb": "Wb (whole winding)",
+                          "flux_per_turn_Wb": "Wb", "apparent_H": "H, from the second row"}}

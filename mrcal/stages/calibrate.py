@@ -18,13 +18,18 @@ import time
 import numpy as np
 
 from dynamics import InductionLaw
+from fem import Axisymmetric, Planar
 from mrcal.calibration import nonlinear
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
-from mrcal.calibration.inductance import SweepInductance
+from mrcal.calibration.axisymmetric import (ConcentricSweep, Formulated, concentric_columns,
+                                            difference)
+from mrcal.calibration.inductance import CoilFlux, SweepInductance
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing
+from mrcal.config.schema.coil import mean_turn_length
 from mrcal.config.schema.drawing import check_sweepable
-from mrcal.config.schema.magnetics import geometry_of, materials_of, spacing_of, sweep_of
+from mrcal.config.schema.magnetics import (geometry_of, is_axisymmetric, materials_of,
+                                           spacing_of, sweep_of)
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
 from mrcal.io.provenance import write_run_info
@@ -34,7 +39,7 @@ log = logging.getLogger("mrcal")
 
 HELP = COMMANDS["calibrate"].help
 
-SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep")
+SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep", "fem")
 AVERAGING = ("mean over each whole film region: its full thickness and the whole damper length "
              "(the paper averages the slight variations along the length)")
 
@@ -80,6 +85,10 @@ class Calibration:
     linear_range : dict or None
         Saturating materials only: the rows within 2 % of the linear reference
         (mrcal.calibration.nonlinear.linear_range); the paper-form fits use those rows.
+    concentric : dict or None
+        ``fem.formulation = "axisymmetric"`` with the built-in section only: ``{"planar": ...,
+        "axisymmetric": ...}`` mrcal.calibration.axisymmetric.ConcentricSweep over the
+        clearance, beside the planar eccentric fit (the primary one, unchanged).
     """
 
     study: object
@@ -92,6 +101,7 @@ class Calibration:
     materials: object = None
     tabulated: object = None
     linear_range: dict = None
+    concentric: dict = None
 
     @property
     def is_linear(self):
@@ -122,8 +132,24 @@ class Calibration:
     @property
     def inductance(self):
         """The coil's flux linkage, apparent and differential inductance at every position and
-        current (mrcal.calibration.inductance.SweepInductance; per metre of depth when planar)."""
+        current (mrcal.calibration.inductance.SweepInductance; per metre of depth when planar,
+        of the whole ring when the sweep is axisymmetric)."""
         return SweepInductance.of(self.positions)
+
+    @property
+    def coil_flux(self):
+        """Psi(I) of the whole coil for the R-L drive (mrcal.calibration.inductance.CoilFlux),
+        or None (a planar drawing: no turn length is known)."""
+        turns = int(self.study.si("geometry")["turns"])
+        if self.concentric:
+            return CoilFlux.axisymmetric(self.concentric["axisymmetric"].inductance,
+                                         self.section.clearance, turns)
+        if not self.inductance.per_unit_length:
+            return CoilFlux.axisymmetric(self.inductance, 0.0, turns)
+        if isinstance(self.section, Drawing):
+            return None
+        return CoilFlux.planar(self.inductance, mean_turn_length(self.study.si("geometry")),
+                               turns)
 
     @property
     def record(self):
@@ -151,6 +177,8 @@ class Calibration:
             write_csv(folder / "induction.csv", self.table)
             write_csv(folder / "fit_residuals.csv", self.residuals())
             write_csv(folder / "inductance.csv", self.inductance.columns())
+            if self.concentric:
+                write_csv(folder / "induction_concentric.csv", concentric_columns(self.concentric))
             for name, position, current in (("field_concentric_1A.vtu", first, CONCENTRIC_CURRENT),
                                             ("field_eccentric_2A.vtu", last, ECCENTRIC_CURRENT)):
                 record_written(write_field_vtu(folder / name, position.mesh,
@@ -252,6 +280,8 @@ def calibration_record(calibration):
         **({"drawing": c.section.record()} if isinstance(c.section, Drawing) else {}),
         **_materials_record(c),
         "inductance": c.inductance.record(),
+        **({"coil_flux": c.coil_flux.record()} if c.coil_flux else {}),
+        **({"axisymmetric": concentric_record(c)} if c.concentric else {}),
         "config_hash": c.study.hash(*SECTIONS),
         "timings_s": {"mesh": sum(r.time_mesh_s for r in c.positions),
                       "assemble_and_solve": sum(r.time_solve_s for r in c.positions),
@@ -281,20 +311,54 @@ def calibrate(study, options=CalibrateOptions()):
     start = time.perf_counter()
     section, sweep, materials = geometry_of(study), sweep_of(study, options.quick), \
         materials_of(study)
+    spacing = spacing_of(study, options.quick)
     if isinstance(section, Drawing):
         check_sweepable(study, section)
-    positions = run_sweep(section, materials, spacing_of(study, options.quick), sweep)
-    if materials.is_linear:
-        table = induction_table(positions, sweep)
-        return Calibration(study, table, fit_table(table), positions, section, options,
-                           time.perf_counter() - start, materials)
-    table = induction_table(positions, sweep, linear_reference(positions, materials))
-    rows, record = _fit_rows(table)
-    fits = fit_table(table if rows is not None else
-                     dict(table, B_mean_abs_T=table["B_linear_reference_T"]), rows)
+    axisymmetric = is_axisymmetric(study)
+    solved = Formulated(section, Axisymmetric()) if axisymmetric and isinstance(
+        section, Drawing) else section
+    positions = run_sweep(solved, materials, spacing, sweep)
+    concentric = None
+    if axisymmetric and not isinstance(section, Drawing):
+        concentric = {f.name: ConcentricSweep.solve(section, f, materials, spacing, sweep,
+                                                    fits_of)
+                      for f in (Planar(), Axisymmetric())}
+    reference = None if materials.is_linear else linear_reference(positions, materials)
+    table = induction_table(positions, sweep, reference)
+    fits, record = fits_of(table, materials)
+    tabulated = None if materials.is_linear else nonlinear.tabulated_law(table)
     return Calibration(study, table, fits, positions, section, options,
-                       time.perf_counter() - start, materials, nonlinear.tabulated_law(table),
-                       record)
+                       time.perf_counter() - start, materials, tabulated, record, concentric)
+
+
+def fits_of(table, materials):
+    """Both fits of a B(h, I) table and, with saturating materials, the linear-range record
+    (the rows within 2 % of the linear reference, else the reference itself, _fit_rows)."""
+    if materials.is_linear:
+        return fit_table(table), None
+    rows, record = _fit_rows(table)
+    return fit_table(table if rows is not None else
+                     dict(table, B_mean_abs_T=table["B_linear_reference_T"]), rows), record
+
+
+def concentric_record(calibration):
+    """calibration.json's ``axisymmetric`` block: the concentric fits beside the primary one."""
+    c = calibration
+    planar, axisymmetric = c.concentric["planar"], c.concentric["axisymmetric"]
+    primary = {"X1_A_per_T": c.X1, "X2_A_per_T_m": c.X2}
+    return {
+        "sweep": "concentric, over the clearance, on the upper half (y = r >= 0) of the "
+                 "built-in section; the eccentric sweep (the primary fit) stays planar",
+        "clearances_m": axisymmetric.clearances.tolist(),
+        "planar_eccentric": primary,
+        "planar_concentric": planar.law_record(),
+        "axisymmetric_concentric": axisymmetric.law_record(),
+        "axisymmetric_vs_planar_concentric": difference(axisymmetric, planar.law_record(),
+                                                        c.section.clearance),
+        "axisymmetric_vs_planar_eccentric": difference(axisymmetric, primary,
+                                                       c.section.clearance),
+        "inductance": axisymmetric.inductance.record(),
+        "table": "induction_concentric.csv"}
 
 
 # --------------------------------------------------------------------------- command line

@@ -160,13 +160,13 @@ def validate(study):
     """The role map, then the drawing meshed at the concentric and the extreme position (a
     group not mapped, a film not between steel, a missing parameter, gmsh failing, too many
     elements) before anything is written."""
-    from mrcal.config.schema.magnetics import spacing_of, sweep_of
+    from mrcal.config.schema.magnetics import check_axisymmetric_meshes, spacing_of, sweep_of
 
     drawing = drawing_of(study)
     if drawing is None:
         return
     ends = sweep_of(study).eccentricities()[[0, -1]] if drawing.eccentricity_parameter else (0.0,)
-    check_drawing(study, drawing, spacing_of(study), tuple(ends))
+    check_axisymmetric_meshes(study, check_drawing(study, drawing, spacing_of(study), tuple(ends)))
 
 
 def check_sweepable(study, drawing):

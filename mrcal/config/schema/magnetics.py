@@ -147,7 +147,21 @@ _SWEEP = {
                           "tabulated law", source="choice", check="positive"),
 }
 
-SECTIONS = {"geometry": _GEOMETRY, "materials": _MATERIALS, "mesh": _MESH, "sweep": _SWEEP}
+FORMULATIONS = ("planar", "axisymmetric")
+
+_FEM = {
+    "formulation": Param(
+        "planar", None, "2D model of the calibration: 'planar' (A_z on the cut through the "
+        "axis, the paper's) or 'axisymmetric' (A_phi on the same (z, r) drawing, r = y >= 0: "
+        "the coils are the real annular ones, docs/theory.md §11, §14). With the built-in "
+        "section the eccentric sweep stays planar (an eccentric film is not axisymmetric) and "
+        "'axisymmetric' adds a concentric sweep over the clearance on the upper half, fitted "
+        "planar and axisymmetric side by side; a drawing is solved axisymmetrically and must "
+        "lie at y >= 0", source="choice", choices=FORMULATIONS),
+}
+
+SECTIONS = {"geometry": _GEOMETRY, "materials": _MATERIALS, "mesh": _MESH, "sweep": _SWEEP,
+            "fem": _FEM}
 
 
 def section_of(study, eccentricity=0.0, label="eccentricity"):
@@ -221,6 +235,21 @@ def sweep_of(study, quick=False):
         extra["low_currents"] = ()
     return study.build("sweep", FilmSweep, clearance=geometry["clearance"],
                        max_current=geometry["max_current"], **extra)
+
+
+def is_axisymmetric(study):
+    """True when fem.formulation = 'axisymmetric'."""
+    return study.si("fem")["formulation"] == "axisymmetric"
+
+
+def check_axisymmetric_meshes(study, meshes):
+    """Refuse an axisymmetric drawing whose meshes reach y < 0 (r is y): ConfigError naming
+    fem.formulation."""
+    low = min((float(m.points[1].min()) for m in meshes), default=0.0)
+    if is_axisymmetric(study) and low < 0.0:
+        raise ConfigError(f"{study.key('fem', 'formulation')}: an axisymmetric drawing must lie "
+                          f"at r = y >= 0 (the axis is y = 0), and the drawing reaches y = "
+                          f"{low * 1e3:.4g} mm")
 
 
 def validate(study):
