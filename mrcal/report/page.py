@@ -18,6 +18,7 @@ from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
 from mrcal.report import findings as findings_module
 from mrcal.report.coil_section import coil_blocks
+from mrcal.report.inductance_section import axisymmetric_blocks, inductance_blocks
 from mrcal.report.document import (Contents, Details, Figure, Finding, Heading, Links, Paragraph,
                                    Table, to_html, to_markdown)
 
@@ -78,6 +79,13 @@ def paper_figures(case_names):
         PaperFigure("b-of-i", "calibrate/induction_vs_current.png",
                     "Nonlinear materials only: B(I) at the nominal film, the linear model "
                     "against the saturating FEM and its tabulated law, with the knees."),
+        PaperFigure("axisymmetric", "calibrate/induction_planar_vs_axisymmetric.png",
+                    "fem.formulation = \"axisymmetric\": B(h) of the planar eccentric sweep "
+                    "and of the concentric sweeps over the clearance, planar and "
+                    "axisymmetric, with the fitted laws."),
+        PaperFigure("inductance", "calibrate/inductance_vs_clearance.png",
+                    "fem.formulation = \"axisymmetric\": the coil's inductance against the "
+                    "clearance, whole ring."),
         PaperFigure("fig10", f"{REPORT_FOLDER}/fig10_rotor.png",
                     "Paper fig. 10: the rotor drawn from the configuration: centre of gravity, "
                     "supports B1 and B2 at their positions, cage springs and MR dampers."),
@@ -306,7 +314,8 @@ def _figure_blocks(out, figures):
         ("Mesh and cross-section", "sec-mesh", ("fig4", "fig4-film"), _mesh_text),
         ("Magnetic field", "sec-field", ("fig5", "fig6", "fig7", "fig7-line"), None),
         ("B(h) table", "sec-bh", ("fig8",), _bh_blocks),
-        ("Fit against the paper", "sec-fit", ("fig9",), _fit_blocks),
+        ("Fit against the paper", "sec-fit", ("fig9", "axisymmetric", "inductance"),
+         _fit_blocks),
         ("Rotor", "sec-rotor", ("fig10", "fig11"), None),
         ("Campbell diagram", "sec-campbell", ("fig12",), _campbell_blocks),
         ("Run-up", "sec-runup", ("fig13", "fig14", "fig15", "fig16", "fig17", "fig18",
@@ -372,7 +381,8 @@ def _fit_blocks(out):
         blocks.append(Paragraph(f"Unit reading of X2: {compare['x2_reading']}."))
     calibration = read_json(out / "calibrate" / "calibration.json")
     text = _fit_statistics(calibration) if calibration else ""
-    return blocks + ([Paragraph(text)] if text else [])
+    return blocks + ([Paragraph(text)] if text else []) + inductance_blocks(
+        calibration or {}) + axisymmetric_blocks(calibration or {})
 
 
 def _fit_statistics(calibration):

@@ -161,9 +161,11 @@ class Calibration:
         return residual_table(self.table, self.fits)
 
     def figures(self):
-        """``{file name: matplotlib Figure}``: the paper's figures 5-9."""
+        """``{file name: matplotlib Figure}``: the paper's figures 5-9 (and, with
+        fem.formulation = "axisymmetric", the planar and axisymmetric B(h) side by side)."""
+        from mrcal.report.axisymmetric_figures import axisymmetric_figures
         from mrcal.report.calibration_figures import calibration_figures
-        return calibration_figures(self)
+        return {**calibration_figures(self), **axisymmetric_figures(self)}
 
     def save(self, folder, argv=("calibrate",)):
         """Write every file of ``mrcal calibrate`` into ``folder`` (made if missing)."""
@@ -280,7 +282,7 @@ def calibration_record(calibration):
         **({"drawing": c.section.record()} if isinstance(c.section, Drawing) else {}),
         **_materials_record(c),
         "inductance": c.inductance.record(),
-        **({"coil_flux": c.coil_flux.record()} if c.coil_flux else {}),
+        **_coil_flux_record(c),
         **({"axisymmetric": concentric_record(c)} if c.concentric else {}),
         "config_hash": c.study.hash(*SECTIONS),
         "timings_s": {"mesh": sum(r.time_mesh_s for r in c.positions),
@@ -339,6 +341,21 @@ def fits_of(table, materials):
     rows, record = _fit_rows(table)
     return fit_table(table if rows is not None else
                      dict(table, B_mean_abs_T=table["B_linear_reference_T"]), rows), record
+
+
+def _coil_flux_record(calibration):
+    """calibration.json's ``coil_flux`` (none for a planar drawing) and, when the axisymmetric
+    Psi(I) is the source, the planar estimate beside it."""
+    c = calibration
+    flux = c.coil_flux
+    if flux is None:
+        return {}
+    record = flux.record()
+    if c.concentric:
+        planar = CoilFlux.planar(c.inductance, mean_turn_length(c.study.si("geometry")),
+                                 flux.turns).record()
+        record["planar_estimate"] = {k: planar[k] for k in ("source", "apparent_H")}
+    return {"coil_flux": record}
 
 
 def concentric_record(calibration):
