@@ -114,7 +114,7 @@ class SweepInductance:
 
 @dataclass(frozen=True)
 class CoilFlux:
-    """Psi(I) of the whole coil from the FEM, for the R-L drive (dynamics.coil).
+    """Psi(I) of the whole coil from the FEM, for the R-L drive (dynamics.coil), per clearance.
 
     Attributes
     ----------
@@ -122,51 +122,89 @@ class CoilFlux:
         Where it comes from, stated: the axisymmetric model, or the planar one times half the
         mean turn length (an estimate: the cut shows each turn twice, top and bottom).
     turns : int
-        The turns N of the coil model (geometry.turns): Psi per turn is Psi / N, so that
-        N dPsi_turn/dI is the FEM's dPsi/dI of the whole winding.
+        Turns of the coil model (geometry.turns) when it was computed.
+    clearances_m : ndarray, shape (n_h,)
+        Concentric film thicknesses of the rows, m (one row for the planar estimate).
     current_A : ndarray, shape (n + 1,)
         From 0 A.
-    flux_linkage_Wb : ndarray, shape (n + 1,)
+    flux_linkage_Wb : ndarray, shape (n_h, n + 1)
         The whole winding's Psi, Wb, from 0.
     """
 
     source: str
     turns: int
+    clearances_m: np.ndarray
     current_A: np.ndarray
     flux_linkage_Wb: np.ndarray
 
     @classmethod
-    def axisymmetric(cls, inductance, clearance, turns):
-        """From an axisymmetric SweepInductance, at the row nearest ``clearance`` (m)."""
-        k = int(np.argmin(np.abs(inductance.positions_m - clearance)))
-        where = f"{inductance.position.removesuffix('_m')} {inductance.positions_m[k] * 1e3:.3g} mm"
-        return cls._of(inductance, k, 1.0, f"axisymmetric FEM, {where}", turns)
+    def axisymmetric(cls, inductance, turns):
+        """From an axisymmetric SweepInductance over the clearance (its rows as they are)."""
+        return cls("axisymmetric FEM, concentric, interpolated at the run-up's film between "
+                   "the clearances of its sweep", int(turns), np.asarray(inductance.positions_m),
+                   *cls._from_zero(inductance.current_A, inductance.flux_linkage_Wb))
 
     @classmethod
-    def planar(cls, inductance, turn_length, turns):
-        """From a planar SweepInductance (per metre of depth), concentric row, times half the
-        mean turn length ``turn_length`` (m)."""
-        return cls._of(inductance, 0, turn_length / 2.0,
-                       f"planar FEM per metre of depth, concentric, times half the mean turn "
-                       f"length {turn_length:.4g} m: an estimate, the cut shows each turn twice",
-                       turns)
+    def first_position(cls, inductance, clearance, turns):
+        """From the first position of an axisymmetric drawing's sweep (its film ``clearance``,
+        m, nominal)."""
+        return cls("axisymmetric FEM of the drawing, its first position", int(turns),
+                   np.array([clearance]),
+                   *cls._from_zero(inductance.current_A, inductance.flux_linkage_Wb[:1]))
 
     @classmethod
-    def _of(cls, inductance, k, scale, source, turns):
-        return cls(source, int(turns), np.concatenate(([0.0], inductance.current_A)),
-                   np.concatenate(([0.0], scale * inductance.flux_linkage_Wb[k])))
+    def planar(cls, inductance, turn_length, clearance, turns):
+        """From a planar SweepInductance (per metre of depth): its concentric row (clearance
+        ``clearance``, m) times half the mean turn length ``turn_length`` (m)."""
+        return cls(f"planar FEM per metre of depth, concentric {clearance * 1e3:.3g} mm film, "
+                   f"times half the mean turn length {turn_length:.4g} m: an estimate, the cut "
+                   "shows each turn twice", int(turns), np.array([clearance]),
+                   *cls._from_zero(inductance.current_A,
+                                   inductance.flux_linkage_Wb[:1] * turn_length / 2.0))
 
-    @property
-    def flux_per_turn_Wb(self):
-        """Psi / N, Wb: the rows of dynamics.coil.TabulatedFluxLinkage."""
-        return self.flux_linkage_Wb / self.turns
+    @staticmethod
+    def _from_zero(currents, psi):
+        psi = np.atleast_2d(psi)
+        return (np.concatenate(([0.0], currents)),
+                np.hstack((np.zeros((psi.shape[0], 1)), psi)))
 
-    def record(self):
-        """calibration.json's ``coil_flux`` block."""
+    def at(self, clearance):
+        """Psi (Wb, shape (n + 1,)) at the concentric film ``clearance`` (m).
+
+        I / Psi is interpolated linearly in h: exact for a circuit of a steel and a film
+        reluctance in series (I / Psi = (R_steel + R_film(h)) / N^2, R_film linear in h), as
+        the calibrated law B = I / (X1 + X2 h) is; outside the rows, the nearest row.
+        """
+        if self.clearances_m.size == 1:
+            return self.flux_linkage_Wb[0]
+        ratio = self.current_A[1:] / self.flux_linkage_Wb[:, 1:]
+        at = [np.interp(clearance, self.clearances_m, ratio[:, j]) for j in range(ratio.shape[1])]
+        return np.concatenate(([0.0], self.current_A[1:] / np.array(at)))
+
+    def record(self, clearance):
+        """calibration.json's ``coil_flux`` block, with the apparent inductance at the concentric
+        film ``clearance`` (m) for the summary."""
+        psi = self.at(clearance)
         return {"source": self.source, "turns": self.turns,
-                "current_A": self.current_A.tolist(),
+                "clearances_m": self.clearances_m.tolist(), "current_A": self.current_A.tolist(),
                 "flux_linkage_Wb": self.flux_linkage_Wb.tolist(),
-                "flux_per_turn_Wb": self.flux_per_turn_Wb.tolist(),
-                "apparent_H": (self.flux_linkage_Wb[1:] / self.current_A[1:]).tolist(),
-                "units": {"current_A": "A", "flux_linkage_Wb": "Wb (whole winding)",
-                          "flux_per_turn_Wb": "Wb", "apparent_H": "H, from the second row"}}
+                "at_clearance_m": clearance,
+                "apparent_H": (psi[1:] / self.current_A[1:]).tolist(),
+                "units": {"clearances_m": "m (rows)", "current_A": "A (columns, from 0)",
+                          "flux_linkage_Wb": "Wb, the whole winding",
+                          "apparent_H": "H, at at_clearance_m, from the second column"}}
+
+    @classmethod
+    def from_record(cls, record):
+        """The CoilFlux of a ``coil_flux`` block of calibration.json."""
+        return cls(record["source"], int(record["turns"]), np.asarray(record["clearances_m"]),
+                   np.asarray(record["current_A"]), np.asarray(record["flux_linkage_Wb"]))
+
+
+def carrying_coil_flux(law, record):
+    """``law`` (a dynamics.InductionLaw) carrying a calibration's ``coil_flux`` block as
+    ``law.coil_flux``, for coil.inductance_model = "calibration"; the law is otherwise unchanged
+    (the attribute is outside its fields: equality, hashing and its B(h, I) ignore it)."""
+    if record is not None:
+        object.__setattr__(law, "coil_flux", record)
+    return law

@@ -22,6 +22,8 @@ OPTIONAL = {
     "mesh": {"elements": float, "nodes": float, "dofs": float},
     "inductance": {"per_unit_length": bool, "current_A": list, "flux_linkage_Wb": list,
                    "apparent_H": list, "differential_H": list},
+    "coil_flux": {"source": str, "turns": float, "clearances_m": list, "current_A": list,
+                  "flux_linkage_Wb": list},
 }
 
 
@@ -72,8 +74,11 @@ def load_calibration(path):
 
 
 def load_law(path):
-    """The induction law of a checked calibration.json."""
+    """The induction law of a checked calibration.json, carrying its ``coil_flux`` (if any)
+    for coil.inductance_model = "calibration"."""
     from dynamics import InductionLaw
 
-    load_calibration(path)
-    return InductionLaw.from_json(path)
+    from mrcal.calibration.inductance import carrying_coil_flux
+
+    record = load_calibration(path)
+    return carrying_coil_flux(InductionLaw.from_json(path), record.get("coil_flux"))

@@ -23,7 +23,7 @@ from mrcal.calibration import nonlinear
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
 from mrcal.calibration.axisymmetric import (ConcentricSweep, Formulated, concentric_columns,
                                             difference)
-from mrcal.calibration.inductance import CoilFlux, SweepInductance
+from mrcal.calibration.inductance import CoilFlux, SweepInductance, carrying_coil_flux
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing
 from mrcal.config.schema.coil import mean_turn_length
@@ -127,7 +127,9 @@ class Calibration:
     def law(self):
         """The law the run-up uses: the fitted paper form (linear materials) or, with
         saturating ones, the tabulated law of the whole sweep (a dynamics.InductionLaw)."""
-        return InductionLaw(X1=self.X1, X2=self.X2) if self.is_linear else self.tabulated
+        law = InductionLaw(X1=self.X1, X2=self.X2) if self.is_linear else self.tabulated
+        flux = self.coil_flux
+        return carrying_coil_flux(law, flux.record(self.section.clearance) if flux else None)
 
     @property
     def inductance(self):
@@ -138,18 +140,17 @@ class Calibration:
 
     @property
     def coil_flux(self):
-        """Psi(I) of the whole coil for the R-L drive (mrcal.calibration.inductance.CoilFlux),
-        or None (a planar drawing: no turn length is known)."""
+        """Psi(I) of the whole coil for the R-L drive (mrcal.calibration.inductance.CoilFlux):
+        the axisymmetric concentric sweep's when there is one, else the planar estimate; None
+        for a planar drawing (no turn length is known)."""
         turns = int(self.study.si("geometry")["turns"])
         if self.concentric:
-            return CoilFlux.axisymmetric(self.concentric["axisymmetric"].inductance,
-                                         self.section.clearance, turns)
-        if not self.inductance.per_unit_length:
-            return CoilFlux.axisymmetric(self.inductance, 0.0, turns)
+            return CoilFlux.axisymmetric(self.concentric["axisymmetric"].inductance, turns)
         if isinstance(self.section, Drawing):
-            return None
+            return None if self.inductance.per_unit_length else CoilFlux.first_position(
+                self.inductance, self.section.clearance, turns)
         return CoilFlux.planar(self.inductance, mean_turn_length(self.study.si("geometry")),
-                               turns)
+                               self.section.clearance, turns)
 
     @property
     def record(self):
@@ -345,15 +346,17 @@ def fits_of(table, materials):
 
 def _coil_flux_record(calibration):
     """calibration.json's ``coil_flux`` (none for a planar drawing) and, when the axisymmetric
-    Psi(I) is the source, the planar estimate beside it."""
+    Psi(I) is the source, the planar estimate beside it; inductances at the section's
+    clearance."""
     c = calibration
     flux = c.coil_flux
     if flux is None:
         return {}
-    record = flux.record()
+    clearance = c.section.clearance
+    record = flux.record(clearance)
     if c.concentric:
         planar = CoilFlux.planar(c.inductance, mean_turn_length(c.study.si("geometry")),
-                                 flux.turns).record()
+                                 clearance, flux.turns).record(clearance)
         record["planar_estimate"] = {k: planar[k] for k in ("source", "apparent_H")}
     return {"coil_flux": record}
 

@@ -47,9 +47,26 @@ def _table_flux(study, law):
                        currents=c["flux_table_currents"], fluxes=c["flux_table"])
 
 
-# coil.inductance_model -> builder(study, law) of Psi(I): a new source of the flux linkage (the
-# calibration's FEM Psi(I)) is one entry here
-FLUX_MODELS = {"law": _law_flux, "given": _given_flux, "table": _table_flux}
+def _calibration_flux(study, law):
+    """Psi(I) per turn of the calibration's FEM (its ``coil_flux``, carried by the law it gave:
+    mrcal.calibration.inductance), at the run-up's concentric film damper.clearance, divided by
+    the turns of [geometry] so that N dPsi/dI is the FEM's whole winding's."""
+    from mrcal.calibration.inductance import CoilFlux
+
+    record = getattr(law, "coil_flux", None)
+    if record is None:
+        raise ConfigError(f"{study.key('coil', 'inductance_model')}: 'calibration' needs a "
+                          "calibration with the coil's flux linkage (a calibration.json with "
+                          "'coil_flux': --calibration FILE, mrcal run, or a Calibration's law)")
+    flux = CoilFlux.from_record(record)
+    psi = flux.at(study.si("damper")["clearance"]) / int(study.si("geometry")["turns"])
+    return TabulatedFluxLinkage(tuple(flux.current_A), tuple(psi))
+
+
+# coil.inductance_model -> builder(study, law) of Psi(I): a new source of the flux linkage is
+# one entry here
+FLUX_MODELS = {"law": _law_flux, "given": _given_flux, "table": _table_flux,
+               "calibration": _calibration_flux}
 
 
 def mean_turn_length(geometry):
@@ -120,8 +137,10 @@ SECTIONS = {
             "law", None, "flux linkage Psi(I) of the coil: 'law' (the flux of the run-up's "
             "induction law through the film, 2 pi R L B(c, I) per turn: the magnetic circuit "
             "the law describes, a planar law's flux taken over the ring's circumference), "
-            "'given' (a constant coil.inductance) or 'table' (flux_table_currents / "
-            "flux_table, e.g. the FEM flux linkage of a calibration)", source="choice",
+            "'given' (a constant coil.inductance), 'table' (flux_table_currents / "
+            "flux_table) or 'calibration' (the FEM flux linkage of the calibration, its "
+            "coil_flux: axisymmetric when fem.formulation = 'axisymmetric', else the planar "
+            "value times half the mean turn length, stated as such)", source="choice",
             choices=tuple(FLUX_MODELS)),
         "inductance": Param(1500.0, "mH", "inductance of the whole coil (inductance_model = "
                             "'given'); the paper's law gives about 1.6 H at the 1 mm film",
@@ -156,10 +175,21 @@ SECTIONS = {
 }
 
 
+def before_calibration(study):
+    """``study`` as validated before its calibration exists: coil.inductance_model =
+    'calibration' takes its Psi(I) from the calibration the run-up is built with (checked
+    then, naming the key), so the rest of the drive (resistance, supply, gains) is checked
+    now with the law's Psi(I)."""
+    if study.si("coil")["inductance_model"] != "calibration":
+        return study
+    return study.with_values({"coil.inductance_model": "law"})
+
+
 def validate(study):
     """The drive builds, and its voltage holds the largest commanded current (R I <= V_max)."""
     from mrcal.config.schema.dynamics import build_law
 
+    study = before_calibration(study)
     drive = build_drive(study, build_law(study))
     if drive is None:
         return

@@ -314,8 +314,9 @@ def validate(study):
     _check_currents(study)
     _check_film(study)
     _warn_outside_assumptions(study)
+    from mrcal.config.schema.coil import before_calibration
     for quick in (False, True):
-        build_cases(study, build_law(study), quick)
+        build_cases(before_calibration(study), build_law(study), quick)
 
 
 def _refuse(study, section, name, problem):
