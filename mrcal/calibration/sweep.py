@@ -97,7 +97,8 @@ class PositionResult:
 
     ``fields`` maps each current (A) to its fem.FieldSolution; ``field(current)`` also solves a
     current that was not swept (e.g. a figure's). ``problem`` (the fem.MagnetostaticProblem) is
-    None after a parallel sweep; ``source`` (materials, density_per_ampere, solver) rebuilds it.
+    None after a parallel sweep; ``source`` (materials, density_per_ampere, solver, formulation)
+    rebuilds it.
     ``linear_per_ampere`` (saturating materials) is the film means per ampere, T/A, with every
     material at its initial permeability (see linear_reference). ``inductance`` is the coil's
     fem.CoilInductance at each solved current (mrcal.calibration.inductance).

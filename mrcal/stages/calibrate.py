@@ -20,9 +20,9 @@ import numpy as np
 from dynamics import InductionLaw
 from fem import Axisymmetric, Planar
 from mrcal.calibration import nonlinear
-from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
 from mrcal.calibration.axisymmetric import (ConcentricSweep, Formulated, concentric_columns,
                                             difference)
+from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
 from mrcal.calibration.inductance import CoilFlux, SweepInductance, carrying_coil_flux
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing

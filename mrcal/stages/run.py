@@ -63,7 +63,7 @@ class Stage:
 STAGES = (
     Stage("mesh", ("geometry", "drawing", "materials", "mesh", "outputs"),
           options=lambda run, out: mesh.MeshOptions(quick=run.quick)),
-    Stage("calibrate", ("geometry", "drawing", "materials", "mesh", "sweep", "outputs"),
+    Stage("calibrate", ("geometry", "drawing", "materials", "mesh", "sweep", "fem", "outputs"),
           ("mesh",),
           options=lambda run, out: calibrate.CalibrateOptions(quick=run.quick)),
     Stage("compare", (), ("calibrate",),

@@ -407,7 +407,7 @@ def parse_study_file(path, overrides=(), quick=False, max_points=None):
 
 
 # sections that only the FEM calibration reads (docs: the STAGES table of mrcal/stages/run.py)
-FEM_ONLY_SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep")
+FEM_ONLY_SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep", "fem")
 
 
 def _check_calibration_keys(spec):
