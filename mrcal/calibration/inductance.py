@@ -4,7 +4,7 @@ Each sweep position asks fem for the coil's Psi(I), Psi / I and dPsi / dI at eac
 solved (fem.coil_inductance, docs/theory.md §11.3), inside the worker that solved it, so that
 the problem (its large arrays) never crosses a process boundary. With linear materials the
 differential inductance equals the apparent one exactly (dPsi/dI = f1 . K^-1 f1 = Psi(1 A)),
-so no second factorisation is made. A planar model gives everything per metre of the cut's
+so no second factorisation is made, and Psi is integrated once and scaled (its fields are). A planar model gives everything per metre of the cut's
 depth (Wb/m, H/m); an axisymmetric one for the whole ring (Wb, H).
 """
 
@@ -21,9 +21,10 @@ def position_inductance(problem, fields):
     currents = np.array(sorted(fields))
     if not problem.is_linear:
         return coil_inductance(problem, currents, fields)
-    psi = np.array([flux_linkage(problem, fields[i]) for i in currents])
-    return CoilInductance(currents, psi, psi / currents, psi / currents,
-                          problem.formulation.per_unit_length)
+    # linear fields are one field scaled (MagnetostaticProblem.solve_currents): so is Psi
+    inductance = flux_linkage(problem, fields[currents[0]]) / currents[0]
+    return CoilInductance(currents, inductance * currents, np.full(currents.size, inductance),
+                          np.full(currents.size, inductance), problem.formulation.per_unit_length)
 
 
 @dataclass(frozen=True)

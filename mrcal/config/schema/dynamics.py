@@ -311,10 +311,11 @@ SECTIONS = {
 def validate(study):
     """Check the cross-field limits, then build the rotor, damper, profiles and integrator
     settings (raises ConfigError; warns through the "mrcal" logger on extrapolation)."""
+    from mrcal.config.schema.coil import before_calibration
+
     _check_currents(study)
     _check_film(study)
     _warn_outside_assumptions(study)
-    from mrcal.config.schema.coil import before_calibration
     for quick in (False, True):
         build_cases(before_calibration(study), build_law(study), quick)
 
