@@ -15,7 +15,6 @@ import numpy as np
 
 from fem import Axisymmetric
 from geometry.mesher import mesh_rectangles
-from geometry.rectangles import Rect
 from geometry.regions import BUILT_IN, FILM_NAME, RegionTable
 
 
@@ -58,7 +57,7 @@ class ConcentricHalf:
         """The TaggedMesh of the upper half at ``clearance`` (m), its table of present tags.
 
         The far box and the graded air around the damper are the nominal section's (the air
-        margin shrinks by the change of clearance, a few mm of its 50), so the cell counts and
+        margin shrinks by the change of clearance, at most 2.25 mm of the default 60 mm), so the cell counts and
         the topology are the same at every clearance.
         """
         nominal = self.at(self.section.clearance)
@@ -69,11 +68,6 @@ class ConcentricHalf:
                                upper_half(self.at(clearance).rectangles()), (x0, x1, 0.0, y1),
                                spacing, ((-half_x, half_x), (0.0, nominal.housing_radius)), films)
         return replace(mesh, regions=present_regions(mesh.tags))
-
-
-def clearances(sweep):
-    """Clearances (m) of the concentric sweep: ``sweep.positions`` from film_min to film_max."""
-    return np.linspace(sweep.film_min, sweep.film_max, sweep.positions)
 
 
 def concentric_table(results, reference=None):
@@ -118,9 +112,9 @@ class Formulated:
 
 
 def concentric_clearances(sweep, clearance):
-    """The clearances (m) of the concentric sweep: clearances(sweep) and the nominal one (the
-    coil's Psi(I) for the R-L drive is read there)."""
-    return np.union1d(clearances(sweep), [clearance])
+    """The clearances (m) of the concentric sweep: ``sweep.positions`` from film_min to
+    film_max, and the nominal ``clearance`` (the summary's coil inductance is read there)."""
+    return np.union1d(np.linspace(sweep.film_min, sweep.film_max, sweep.positions), [clearance])
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,9 @@ Each sweep position asks fem for the coil's Psi(I), Psi / I and dPsi / dI at eac
 solved (fem.coil_inductance, docs/theory.md §11.3), inside the worker that solved it, so that
 the problem (its large arrays) never crosses a process boundary. With linear materials the
 differential inductance equals the apparent one exactly (dPsi/dI = f1 . K^-1 f1 = Psi(1 A)),
-so no second factorisation is made, and Psi is integrated once and scaled (its fields are). A planar model gives everything per metre of the cut's
-depth (Wb/m, H/m); an axisymmetric one for the whole ring (Wb, H).
+so no second factorisation is made, and Psi is integrated once and scaled (its fields are).
+A planar model gives everything per metre of the cut's depth (Wb/m, H/m); an axisymmetric one
+for the whole ring (Wb, H).
 """
 
 from dataclasses import dataclass
