@@ -188,3 +188,19 @@ def test_calibration_without_a_flux_linkage_is_refused_before_anything_is_writte
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "coil.inductance_model" in err[0], err
     assert not out.exists() or not any(out.iterdir())
+
+
+def test_the_report_puts_the_inductance_and_both_laws_in_the_fit_section(calibration, tmp_path):
+    # the report reads only the files: calibration.json's inductance, coil_flux and
+    # axisymmetric blocks become the fit section's tables, with the difference stated
+    from mrcal.report.document import to_markdown
+    from mrcal.report.page import _fit_blocks
+
+    calibration.save(tmp_path / "calibrate")
+    text = to_markdown(_fit_blocks(tmp_path), tmp_path)
+    versus = calibration.record["axisymmetric"]["axisymmetric_vs_planar_concentric"]
+    assert "Ψ/I at eccentricity 0.00 mm [H/m]" in text
+    assert "axisymmetric, concentric sweep over the clearance" in text
+    assert f"{100 * versus['X1_relative']:+.1f} % in X1" in text
+    assert "The whole coil for the R–L drive (axisymmetric FEM" in text
+    assert "planar estimate" in text
