@@ -20,6 +20,7 @@ from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
 from mrcal.report import findings as findings_module
 from mrcal.report.coil_section import coil_blocks
+from mrcal.report.inductance_section import axisymmetric_blocks, inductance_blocks
 from mrcal.report.document import (Contents, Details, Figure, Finding, Heading, Links, Paragraph,
                                    Table, to_html, to_markdown)
 
@@ -84,6 +85,13 @@ def paper_figures(case_names):
                     "Nonlinear materials only: the run-up's currents on the calibration: B(I) at "
                     "the run-up clearance (log axes), and B(h) at those currents for the linear "
                     "model and the saturating law, each on its own y-axis."),
+        PaperFigure("axisymmetric", "calibrate/induction_planar_vs_axisymmetric.png",
+                    "fem.formulation = \"axisymmetric\": B(h) of the planar eccentric sweep "
+                    "and of the concentric sweeps over the clearance, planar and "
+                    "axisymmetric, with the fitted laws."),
+        PaperFigure("inductance", "calibrate/inductance_vs_clearance.png",
+                    "fem.formulation = \"axisymmetric\": the coil's inductance against the "
+                    "clearance, whole ring."),
         PaperFigure("fig10", f"{REPORT_FOLDER}/fig10_rotor.png",
                     "Paper fig. 10: the rotor drawn from the configuration: centre of gravity, "
                     "supports B1 and B2 at their positions, cage springs and MR dampers."),
@@ -389,7 +397,8 @@ def _figure_blocks(out, figures, study=None):
         ("Mesh and cross-section", "sec-mesh", ("fig4", "fig4-film"), _mesh_text),
         ("Magnetic field", "sec-field", ("fig5", "fig6", "fig7", "fig7-line"), None),
         ("B(h) table", "sec-bh", ("fig8",), _bh_blocks),
-        ("Fit against the paper", "sec-fit", ("fig9",), _fit_blocks),
+        ("Fit against the paper", "sec-fit", ("fig9", "axisymmetric", "inductance"),
+         _fit_blocks),
         *saturation,
         ("Rotor", "sec-rotor", ("fig10", "fig11"), None),
         ("Campbell diagram", "sec-campbell", ("fig12",), _campbell_blocks),
@@ -484,7 +493,8 @@ def _fit_blocks(out):
         blocks.append(Paragraph(f"Unit reading of X2: {compare['x2_reading']}."))
     calibration = read_json(out / "calibrate" / "calibration.json")
     text = _fit_statistics(calibration) if calibration else ""
-    return blocks + ([Paragraph(text)] if text else [])
+    return blocks + ([Paragraph(text)] if text else []) + inductance_blocks(
+        calibration or {}) + axisymmetric_blocks(calibration or {})
 
 
 def _fit_statistics(calibration):

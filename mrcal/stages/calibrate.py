@@ -1,7 +1,8 @@
 """``mrcal calibrate``: FEM sweep of the film thickness, B(h) table, fit of X1, X2, figures.
 
 :func:`calibrate` computes and writes nothing; :meth:`Calibration.save` writes into a folder:
-induction.csv, calibration.json (read by dynamics and ``mrcal simulate``), fit_residuals.csv,
+induction.csv, calibration.json (read by dynamics and ``mrcal simulate``; its ``inductance`` block
+is the coil's Psi(I) and inductances), fit_residuals.csv, inductance.csv,
 fig8_induction_vs_film.png, fig9_fit.png, flux_concentric_1A.png, flux_eccentric_2A.png,
 flux_film_zoom_2A.png, field_concentric_1A.vtu, field_eccentric_2A.vtu, config.toml and
 version.json; with ``materials.model = "nonlinear"`` also saturation_map_2A.png and
@@ -17,12 +18,18 @@ import time
 import numpy as np
 
 from dynamics import InductionLaw
+from fem import Axisymmetric, Planar
 from mrcal.calibration import nonlinear
+from mrcal.calibration.axisymmetric import (ConcentricSweep, Formulated, concentric_columns,
+                                            difference)
 from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
+from mrcal.calibration.inductance import CoilFlux, SweepInductance, carrying_coil_flux
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing
+from mrcal.config.schema.coil import mean_turn_length
 from mrcal.config.schema.drawing import check_sweepable
-from mrcal.config.schema.magnetics import geometry_of, materials_of, spacing_of, sweep_of
+from mrcal.config.schema.magnetics import (geometry_of, is_axisymmetric, materials_of,
+                                           spacing_of, sweep_of)
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
 from mrcal.io.notebook import Displayed, inline
@@ -33,7 +40,7 @@ log = logging.getLogger("mrcal")
 
 HELP = COMMANDS["calibrate"].help
 
-SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep")
+SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep", "fem")
 AVERAGING = ("mean over each whole film region: its full thickness and the whole damper length "
              "(the paper averages the slight variations along the length)")
 
@@ -79,6 +86,10 @@ class Calibration(Displayed):
     linear_range : dict or None
         Saturating materials only: the rows within 2 % of the linear reference
         (mrcal.calibration.nonlinear.linear_range); the paper-form fits use those rows.
+    concentric : dict or None
+        ``fem.formulation = "axisymmetric"`` with the built-in section only: ``{"planar": ...,
+        "axisymmetric": ...}`` mrcal.calibration.axisymmetric.ConcentricSweep over the
+        clearance, beside the planar eccentric fit (the primary one, unchanged).
     """
 
     study: object
@@ -91,6 +102,7 @@ class Calibration(Displayed):
     materials: object = None
     tabulated: object = None
     linear_range: dict = None
+    concentric: dict = None
 
     @property
     def is_linear(self):
@@ -116,7 +128,30 @@ class Calibration(Displayed):
     def law(self):
         """The law the run-up uses: the fitted paper form (linear materials) or, with
         saturating ones, the tabulated law of the whole sweep (a dynamics.InductionLaw)."""
-        return InductionLaw(X1=self.X1, X2=self.X2) if self.is_linear else self.tabulated
+        law = InductionLaw(X1=self.X1, X2=self.X2) if self.is_linear else self.tabulated
+        flux = self.coil_flux
+        return carrying_coil_flux(law, flux.record(self.section.clearance) if flux else None)
+
+    @property
+    def inductance(self):
+        """The coil's flux linkage, apparent and differential inductance at every position and
+        current (mrcal.calibration.inductance.SweepInductance; per metre of depth when planar,
+        of the whole ring when the sweep is axisymmetric)."""
+        return SweepInductance.of(self.positions)
+
+    @property
+    def coil_flux(self):
+        """Psi(I) of the whole coil for the R-L drive (mrcal.calibration.inductance.CoilFlux):
+        the axisymmetric concentric sweep's when there is one, else the planar estimate; None
+        for a planar drawing (no turn length is known)."""
+        turns = int(self.study.si("geometry")["turns"])
+        if self.concentric:
+            return CoilFlux.axisymmetric(self.concentric["axisymmetric"].inductance, turns)
+        if isinstance(self.section, Drawing):
+            return None if self.inductance.per_unit_length else CoilFlux.first_position(
+                self.inductance, self.section.clearance, turns)
+        return CoilFlux.planar(self.inductance, mean_turn_length(self.study.si("geometry")),
+                               self.section.clearance, turns)
 
     @property
     def record(self):
@@ -128,9 +163,11 @@ class Calibration(Displayed):
         return residual_table(self.table, self.fits)
 
     def figures(self):
-        """``{file name: matplotlib Figure}``: the paper's figures 5-9."""
+        """``{file name: matplotlib Figure}``: the paper's figures 5-9 (and, with
+        fem.formulation = "axisymmetric", the planar and axisymmetric B(h) side by side)."""
+        from mrcal.report.axisymmetric_figures import axisymmetric_figures
         from mrcal.report.calibration_figures import calibration_figures
-        return calibration_figures(self)
+        return {**calibration_figures(self), **axisymmetric_figures(self)}
 
     def plot(self):
         """The mean film induction against film thickness with the fit (paper fig. 9), a
@@ -193,6 +230,9 @@ class Calibration(Displayed):
             write_run_info(folder, self.study, argv)
             write_csv(folder / "induction.csv", self.table)
             write_csv(folder / "fit_residuals.csv", self.residuals())
+            write_csv(folder / "inductance.csv", self.inductance.columns())
+            if self.concentric:
+                write_csv(folder / "induction_concentric.csv", concentric_columns(self.concentric))
             for name, position, current in (("field_concentric_1A.vtu", first, CONCENTRIC_CURRENT),
                                             ("field_eccentric_2A.vtu", last, ECCENTRIC_CURRENT)):
                 self.write_field(folder / name, position, current)
@@ -294,6 +334,9 @@ def calibration_record(calibration):
         "averaging": AVERAGING,
         **({"drawing": c.section.record()} if isinstance(c.section, Drawing) else {}),
         **_materials_record(c),
+        "inductance": c.inductance.record(),
+        **_coil_flux_record(c),
+        **({"axisymmetric": concentric_record(c)} if c.concentric else {}),
         "config_hash": c.study.hash(*SECTIONS),
         "timings_s": {"mesh": sum(r.time_mesh_s for r in c.positions),
                       "assemble_and_solve": sum(r.time_solve_s for r in c.positions),
@@ -323,20 +366,71 @@ def calibrate(study, options=CalibrateOptions()):
     start = time.perf_counter()
     section, sweep, materials = geometry_of(study), sweep_of(study, options.quick), \
         materials_of(study)
+    spacing = spacing_of(study, options.quick)
     if isinstance(section, Drawing):
         check_sweepable(study, section)
-    positions = run_sweep(section, materials, spacing_of(study, options.quick), sweep)
-    if materials.is_linear:
-        table = induction_table(positions, sweep)
-        return Calibration(study, table, fit_table(table), positions, section, options,
-                           time.perf_counter() - start, materials)
-    table = induction_table(positions, sweep, linear_reference(positions, materials))
-    rows, record = _fit_rows(table)
-    fits = fit_table(table if rows is not None else
-                     dict(table, B_mean_abs_T=table["B_linear_reference_T"]), rows)
+    axisymmetric = is_axisymmetric(study)
+    solved = Formulated(section, Axisymmetric()) if axisymmetric and isinstance(
+        section, Drawing) else section
+    positions = run_sweep(solved, materials, spacing, sweep)
+    concentric = None
+    if axisymmetric and not isinstance(section, Drawing):
+        concentric = {f.name: ConcentricSweep.solve(section, f, materials, spacing, sweep,
+                                                    fits_of)
+                      for f in (Planar(), Axisymmetric())}
+    reference = None if materials.is_linear else linear_reference(positions, materials)
+    table = induction_table(positions, sweep, reference)
+    fits, record = fits_of(table, materials)
+    tabulated = None if materials.is_linear else nonlinear.tabulated_law(table)
     return Calibration(study, table, fits, positions, section, options,
-                       time.perf_counter() - start, materials, nonlinear.tabulated_law(table),
-                       record)
+                       time.perf_counter() - start, materials, tabulated, record, concentric)
+
+
+def fits_of(table, materials):
+    """Both fits of a B(h, I) table and, with saturating materials, the linear-range record
+    (the rows within 2 % of the linear reference, else the reference itself, _fit_rows)."""
+    if materials.is_linear:
+        return fit_table(table), None
+    rows, record = _fit_rows(table)
+    return fit_table(table if rows is not None else
+                     dict(table, B_mean_abs_T=table["B_linear_reference_T"]), rows), record
+
+
+def _coil_flux_record(calibration):
+    """calibration.json's ``coil_flux`` (none for a planar drawing) and, when the axisymmetric
+    Psi(I) is the source, the planar estimate beside it; inductances at the section's
+    clearance."""
+    c = calibration
+    flux = c.coil_flux
+    if flux is None:
+        return {}
+    clearance = c.section.clearance
+    record = flux.record(clearance)
+    if c.concentric:
+        planar = CoilFlux.planar(c.inductance, mean_turn_length(c.study.si("geometry")),
+                                 clearance, flux.turns).record(clearance)
+        record["planar_estimate"] = {k: planar[k] for k in ("source", "apparent_H")}
+    return {"coil_flux": record}
+
+
+def concentric_record(calibration):
+    """calibration.json's ``axisymmetric`` block: the concentric fits beside the primary one."""
+    c = calibration
+    planar, axisymmetric = c.concentric["planar"], c.concentric["axisymmetric"]
+    primary = {"X1_A_per_T": c.X1, "X2_A_per_T_m": c.X2}
+    return {
+        "sweep": "concentric, over the clearance, on the upper half (y = r >= 0) of the "
+                 "built-in section; the eccentric sweep (the primary fit) stays planar",
+        "clearances_m": axisymmetric.clearances.tolist(),
+        "planar_eccentric": primary,
+        "planar_concentric": planar.law_record(),
+        "axisymmetric_concentric": axisymmetric.law_record(),
+        "axisymmetric_vs_planar_concentric": difference(axisymmetric, planar.law_record(),
+                                                        c.section.clearance),
+        "axisymmetric_vs_planar_eccentric": difference(axisymmetric, primary,
+                                                       c.section.clearance),
+        "inductance": axisymmetric.inductance.record(),
+        "table": "induction_concentric.csv"}
 
 
 # --------------------------------------------------------------------------- command line
