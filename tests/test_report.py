@@ -92,16 +92,18 @@ def verdict_block_checks(text):
     assert text.index("<h2") == text.index('<h2 id="verdict">')      # the first section
     block = _verdict_block(text)
     for f in FINDINGS.values():
-        row = next(r for r in block.split("<tr>") if html_text(f.claim) in r)
-        assert any(s in row for s in ("✔", "✘", "≈")) and html_text(f.bound.text()) in row
+        # compared as text: the written page escapes quotes, a browser's DOM dump does not
+        row = next(html_text(r) for r in block.split("<tr>") if f.claim in html_text(r))
+        assert any(s in row for s in ("✔", "✘", "≈")) and f.bound.text() in row
     assert block.count("<strong>Margin</strong>") == 1
     assert "peak orbit [µm]" in block and "damper B2 at top speed [N]" in block
     assert "X1" in block and "Critical speeds" in block
 
 
-def html_text(text):
+def html_text(markup):
+    """The text of an HTML fragment with its entities decoded."""
     import html
-    return html.escape(text)
+    return html.unescape(markup)
 
 
 def test_the_verdict_block_is_the_first_section_and_names_every_claim(report):
