@@ -15,10 +15,57 @@ checks the matrix against scikit-fem's ``assemble`` + ``condense``.
 """
 
 import numpy as np
-from scipy.sparse import csc_matrix
+from scipy.sparse import coo_matrix, csc_matrix
 
 from fem.mesh import FAR
 from fem.ordering import nested_dissection
+
+
+def summation_map(unknowns, n_dofs, element_dofs):
+    """Where each entry of the element matrices is summed in the interior CSC matrix.
+
+    Parameters
+    ----------
+    unknowns : ndarray of int, shape (n,)
+        Dof of each unknown, in the system's order; the other dofs are dropped.
+    n_dofs : int
+    element_dofs : ndarray of int, shape (n_local, n_elements)
+
+    Returns
+    -------
+    position : ndarray of intp, shape (n_local * n_local * n_elements,)
+        Index in the CSC data of each entry of scikit-fem's COO data (entry [j, i, e] is row i,
+        column j of element e), or nnz for an entry on a dropped dof.
+    indices, indptr : ndarray of int32
+        The CSC pattern of the interior matrix (rows sorted in each column).
+
+    scipy's COO -> CSC conversion is a counting sort by column that keeps the entries of each
+    column in input order; told that the COO data has no duplicates, it keeps them, so with the
+    entry numbers as data (exact in float64) and each column's rows sorted, the duplicates of a
+    (row, column) sit side by side and the first of each run is its place in the summed pattern.
+    """
+    n, n_local = unknowns.size, element_dofs.shape[0]
+    local = np.full(n_dofs, -1, dtype=np.int32)  # scipy's index type: no conversion copies
+    local[unknowns] = np.arange(n, dtype=np.int32)
+    dofs = local[element_dofs]
+    rows = np.broadcast_to(dofs[None], (n_local,) + dofs.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None], (n_local,) + dofs.shape).ravel()
+    entries = np.flatnonzero((rows >= 0) & (cols >= 0))
+    coo = coo_matrix((entries.astype(float), (rows[entries], cols[entries])), shape=(n, n))
+    coo.has_canonical_format = True  # keep the duplicates: their entry numbers are the map
+    grouped = coo.tocsc()
+    grouped.has_sorted_indices = False
+    grouped.sort_indices()
+    first = np.empty(grouped.indices.size, dtype=bool)
+    np.not_equal(grouped.indices[1:], grouped.indices[:-1], out=first[1:])
+    first[grouped.indptr[:-1]] = True  # every column holds its diagonal: none is empty
+    place = np.cumsum(first, dtype=np.intp)
+    nnz = int(place[-1])
+    place -= 1
+    position = np.full(rows.size, nnz, dtype=np.intp)
+    position[grouped.data.astype(np.intp)] = place
+    indptr = np.append(place[grouped.indptr[:-1]], nnz).astype(np.int32)
+    return position, grouped.indices[first], indptr
 
 
 class InteriorSystem:
@@ -61,19 +108,8 @@ class InteriorSystem:
         perm = nested_dissection(basis.doflocs, interior)
         self.ordered = perm is not None
         self.unknowns = interior[perm] if self.ordered else interior
-        n = self.unknowns.size
-        # the Dirichlet dofs all become one extra unknown n, dropped from the summed matrix:
-        # cheaper than masking out every entry that touches them
-        local = np.full(self.n_dofs, n, dtype=np.int32)
-        local[self.unknowns] = np.arange(n, dtype=np.int32)
-        dofs = local[basis.element_dofs]  # (i, element): unknown of each local dof
-        # the element matrices are symmetric: only their 21 entries i <= j are summed, into
-        # the lower triangle (row >= col), diagonal halved, and the matrix is L + L^T
-        i, j = np.triu_indices(dofs.shape[0])
-        self._pairs = (i, j)
-        self._weights = np.where(i == j, 0.5, 1.0)[:, None]  # halving is exact in binary
-        a, b = dofs[i], dofs[j]
-        self._rows, self._cols = np.maximum(a, b).ravel(), np.minimum(a, b).ravel()
+        self._position, self._indices, self._indptr = summation_map(
+            self.unknowns, self.n_dofs, basis.element_dofs)
 
     @property
     def size(self):
@@ -92,16 +128,13 @@ class InteriorSystem:
         elemental : ndarray, shape (n_local, n_local, n_elements)
             Entry [j, i, e] is row i, column j of element e (skfem ``COOData.data`` reshaped).
         """
-        n = self.size
-        values = (elemental[self._pairs[1], self._pairs[0]] * self._weights).ravel()
-        lower = csc_matrix((values, (self._rows, self._cols)), shape=(n + 1, n + 1))
-        lower.sum_duplicates()  # canonical: each column's rows sorted, so row n comes last
-        ends = lower.indptr[1:n + 1]
-        dropped = np.concatenate(([0], np.cumsum(lower.indices[ends - 1] == n)))
-        inside = lower.indices[:ends[-1]] < n  # every column holds its diagonal: none is empty
-        lower = csc_matrix((lower.data[:ends[-1]][inside], lower.indices[:ends[-1]][inside],
-                            lower.indptr[:n + 1] - dropped), shape=(n, n))
-        return (lower + lower.T).tocsc()
+        n, nnz = self.size, self._indices.size
+        values = np.bincount(self._position, weights=elemental.ravel(), minlength=nnz + 1)
+        matrix = csc_matrix((values[:nnz], self._indices.copy(), self._indptr.copy()),
+                            shape=(n, n))
+        if not values[:nnz].all():  # exact cancellations leave the structure, as in skfem
+            matrix.eliminate_zeros()
+        return matrix
 
     def restrict(self, vector):
         """Interior part of a full dof vector, in the system's order."""
