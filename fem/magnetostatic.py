@@ -210,7 +210,7 @@ class MagnetostaticProblem:
     def reluctivity(self, b2=None):
         """nu (m/H) and d nu / d(|B|^2) (m/(H T^2)) at the quadrature points at |B|^2 ``b2``
         (T^2, default 0)."""
-        return reluctivity(self.materials, np.zeros(self.basis.dx.shape) if b2 is None else b2)
+        return reluctivity(self.materials, np.zeros_like(self.basis.dx) if b2 is None else b2)
 
     @staticmethod
     def element_matrices(form, basis, **fields):
@@ -242,6 +242,7 @@ class MagnetostaticProblem:
         local = DiscreteField(np.asarray(a)[saturating], a.grad[:, saturating])
         fields = self.formulation.tangent_fields(nu[saturating], dnu[saturating], local,
                                                  self.points[:, saturating])
+        fields = {k: np.asfortranarray(v) for k, v in fields.items()}  # the basis' layout
         entries = kept.copy()
         entries[:, :, saturating] = self.element_matrices(self.formulation.tangent, basis,
                                                           **fields)

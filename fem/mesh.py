@@ -78,17 +78,42 @@ def skfem_mesh(tagged_mesh):
     return named(mesh, tagged_mesh, far_facets(mesh, tagged_mesh.far_boundary))
 
 
+def element_fastest(basis):
+    """``basis`` with its shape-function gradients stored element-fastest (returned).
+
+    scikit-fem integrates each pair of shape functions as ``np.sum(form * basis.dx, axis=1)``
+    over arrays of shape (n_elements, n_points). Its ``dx`` is stored element-fastest (each
+    quadrature point's values over all elements contiguous), its gradients point-fastest (the
+    einsum of ``gbasis``): the product then mixes layouts, and the sum reduces n_elements rows
+    of 3 points, 20x slower than adding 3 contiguous rows. With the gradients in ``dx``'s layout
+    (same shapes, same values, one copy per basis) every form and field computed from them is
+    element-fastest too, and the 36 P2 element-matrix entries take a quarter of the time
+    (0.17 s -> 0.04 s of arithmetic at 200k unknowns, measured in isolation).
+    """
+    basis.basis = [tuple(DiscreteField(np.asarray(f), _element_fastest(f.grad)) for f in fields)
+                   for fields in basis.basis]
+    return basis
+
+
+def _element_fastest(array):
+    """The same array (..., n_elements, n_points) stored with the element index fastest."""
+    return np.ascontiguousarray(array.swapaxes(-1, -2)).swapaxes(-1, -2)
+
+
 def basis_of(mesh, dofs=None, intorder=QUADRATURE_ORDER):
-    """The P2 basis of a scikit-fem mesh; ``dofs`` (a Dofs of the same topology) is reused."""
-    return Basis(mesh, ElementTriP2(), intorder=intorder, dofs=dofs)
+    """The P2 basis of a scikit-fem mesh; ``dofs`` (a Dofs of the same topology) is reused.
+
+    Its gradients are stored element-fastest (``element_fastest``)."""
+    return element_fastest(Basis(mesh, ElementTriP2(), intorder=intorder, dofs=dofs))
 
 
 def restricted(basis, elements):
     """The basis on ``elements`` only (indices, or a subdomain name of the mesh), sharing the
     dofs, mapping and quadrature of ``basis`` (CellBasis.with_elements would renumber the dofs
     of a mesh whose facets are not yet built)."""
-    return CellBasis(basis.mesh, basis.elem, mapping=basis.mapping,
-                     quadrature=(basis.X, basis.W), elements=elements, dofs=basis.dofs)
+    return element_fastest(CellBasis(basis.mesh, basis.elem, mapping=basis.mapping,
+                                     quadrature=(basis.X, basis.W), elements=elements,
+                                     dofs=basis.dofs))
 
 
 def interpolate(basis, a):
