@@ -1,17 +1,24 @@
-"""The interior system of A = 0 on the Dirichlet dofs, with its summation pattern kept.
+"""The interior system of A = 0 on the Dirichlet dofs, with its summation map kept.
 
-scikit-fem's ``BilinearForm.elemental`` gives the element matrices as COO data; every eccentric
-mesh of one section has the same topology (geometry.mesher) and every Newton step the same
-matrix structure, so the row and column of each entry in the condensed system (in the
-fill-reducing order of fem.ordering) are computed once here, and each matrix is the same COO
-data re-summed by scipy's compiled COO -> CSC conversion.
+scikit-fem's ``BilinearForm.elemental`` gives the element matrices as COO data (all 36 entries
+of each P2 element). Every eccentric mesh of one section has the same topology
+(geometry.mesher) and every Newton step the same matrix structure, so:
+
+* the unknown of each local dof (in the fill-reducing order of fem.ordering, the Dirichlet dofs
+  all sent to one extra row and column n that is dropped) is computed once, and the first
+  matrix is summed by scipy's compiled COO -> CSC conversion;
+* from the second matrix of the topology on, the place of every COO entry in the CSC data is
+  kept (``summation_map``, scipy's counting sort run once on the entry numbers), and each
+  matrix is one ``np.bincount`` of the element data into the kept pattern: no sort, no
+  duplicate summation, no transpose. At 200k unknowns 0.34 s -> 0.02 s per matrix, the map
+  itself about 0.15 s, once (one run on a loaded 2-core machine).
 
 This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
-value is 0), in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
-matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s, a third of the
-assembly (measured by benchmarks/bench_fem.py, part 1). scipy's L + L^T drops the entries that
-cancel exactly, as scikit-fem's assembly does, so the factorisation sees the same structure. tests/test_fem_assembly.py
-checks the matrix against scikit-fem's ``assemble`` + ``condense``.
+value is 0) in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
+matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s. Entries that
+cancel exactly are dropped (``eliminate_zeros``), as scikit-fem's assembly does, so the
+factorisation sees the same structure. tests/test_fem_assembly.py checks the matrix against
+scikit-fem's ``assemble`` + ``condense``.
 """
 
 import numpy as np
@@ -21,51 +28,73 @@ from fem.mesh import FAR
 from fem.ordering import nested_dissection
 
 
-def summation_map(unknowns, n_dofs, element_dofs):
+def entry_indices(element_unknowns):
+    """Row and column of each COO entry (entry [j, i, e] is row i, column j of element e).
+
+    Parameters
+    ----------
+    element_unknowns : ndarray of int32, shape (n_local, n_elements)
+        Unknown of each local dof of each element.
+    """
+    shape = (element_unknowns.shape[0],) + element_unknowns.shape
+    return (np.broadcast_to(element_unknowns[None], shape).ravel(),
+            np.broadcast_to(element_unknowns[:, None], shape).ravel())
+
+
+def drop_last(matrix):
+    """The canonical CSC ``matrix`` (n + 1, n + 1) without its last row and column (each of
+    its first n columns holding its diagonal)."""
+    n = matrix.shape[0] - 1
+    ends = matrix.indptr[1:n + 1]
+    dropped = np.concatenate(([0], np.cumsum(matrix.indices[ends - 1] == n)))  # rows sorted
+    inner = matrix.indices[:ends[-1]] < n
+    return csc_matrix((matrix.data[:ends[-1]][inner], matrix.indices[:ends[-1]][inner],
+                       matrix.indptr[:n + 1] - dropped), shape=(n, n))
+
+
+def summation_map(element_unknowns, n):
     """Where each entry of the element matrices is summed in the interior CSC matrix.
 
     Parameters
     ----------
-    unknowns : ndarray of int, shape (n,)
-        Dof of each unknown, in the system's order; the other dofs are dropped.
-    n_dofs : int
-    element_dofs : ndarray of int, shape (n_local, n_elements)
+    element_unknowns : ndarray of int32, shape (n_local, n_elements)
+        Unknown of each local dof, n for a dropped (Dirichlet) dof.
+    n : int
+        Number of unknowns.
 
     Returns
     -------
     position : ndarray of intp, shape (n_local * n_local * n_elements,)
-        Index in the CSC data of each entry of scikit-fem's COO data (entry [j, i, e] is row i,
-        column j of element e), or nnz for an entry on a dropped dof.
+        Index in the CSC data of each COO entry, or nnz for an entry on a dropped dof.
     indices, indptr : ndarray of int32
         The CSC pattern of the interior matrix (rows sorted in each column).
 
-    scipy's COO -> CSC conversion is a counting sort by column that keeps the entries of each
-    column in input order; told that the COO data has no duplicates, it keeps them, so with the
-    entry numbers as data (exact in float64) and each column's rows sorted, the duplicates of a
-    (row, column) sit side by side and the first of each run is its place in the summed pattern.
+    scipy's COO -> CSC conversion is a counting sort by column that keeps each column's entries
+    in input order; told that the COO data has no duplicates, it keeps them, so with the entry
+    numbers as (integer) data and each column's rows sorted, the duplicates of a (row, column)
+    sit side by side and the first of each run is its place in the summed pattern.
     """
-    n, n_local = unknowns.size, element_dofs.shape[0]
-    local = np.full(n_dofs, -1, dtype=np.int32)  # scipy's index type: no conversion copies
-    local[unknowns] = np.arange(n, dtype=np.int32)
-    dofs = local[element_dofs]
-    rows = np.broadcast_to(dofs[None], (n_local,) + dofs.shape).ravel()
-    cols = np.broadcast_to(dofs[:, None], (n_local,) + dofs.shape).ravel()
-    entries = np.flatnonzero((rows >= 0) & (cols >= 0))
-    coo = coo_matrix((entries.astype(float), (rows[entries], cols[entries])), shape=(n, n))
+    rows, cols = entry_indices(element_unknowns)
+    coo = coo_matrix((np.arange(rows.size), (rows, cols)), shape=(n + 1, n + 1))
     coo.has_canonical_format = True  # keep the duplicates: their entry numbers are the map
     grouped = coo.tocsc()
     grouped.has_sorted_indices = False
     grouped.sort_indices()
-    first = np.empty(grouped.indices.size, dtype=bool)
-    np.not_equal(grouped.indices[1:], grouped.indices[:-1], out=first[1:])
-    first[grouped.indptr[:-1]] = True  # every column holds its diagonal: none is empty
+    end = grouped.indptr[n]  # column n (a dropped dof) is last
+    indices, numbers = grouped.indices[:end], grouped.data[:end]
+    inner = indices < n
+    first = np.empty(end, dtype=bool)
+    np.not_equal(indices[1:], indices[:-1], out=first[1:])
+    first[grouped.indptr[:n]] = True  # every column holds its diagonal: none is empty
+    first &= inner
     place = np.cumsum(first, dtype=np.intp)
     nnz = int(place[-1])
     place -= 1
+    place[~inner] = nnz
     position = np.full(rows.size, nnz, dtype=np.intp)
-    position[grouped.data.astype(np.intp)] = place
-    indptr = np.append(place[grouped.indptr[:-1]], nnz).astype(np.int32)
-    return position, grouped.indices[first], indptr
+    position[numbers] = place
+    indptr = np.append(place[grouped.indptr[:n]], nnz).astype(np.int32)
+    return position, indices[first], indptr
 
 
 class InteriorSystem:
@@ -108,8 +137,11 @@ class InteriorSystem:
         perm = nested_dissection(basis.doflocs, interior)
         self.ordered = perm is not None
         self.unknowns = interior[perm] if self.ordered else interior
-        self._position, self._indices, self._indptr = summation_map(
-            self.unknowns, self.n_dofs, basis.element_dofs)
+        local = np.full(self.n_dofs, self.size, dtype=np.int32)  # scipy's index type
+        local[self.unknowns] = np.arange(self.size, dtype=np.int32)
+        self._element_unknowns = local[basis.element_dofs]
+        self._map = None  # summation_map, from the second matrix on
+        self._summed = 0
 
     @property
     def size(self):
@@ -128,12 +160,20 @@ class InteriorSystem:
         elemental : ndarray, shape (n_local, n_local, n_elements)
             Entry [j, i, e] is row i, column j of element e (skfem ``COOData.data`` reshaped).
         """
-        n, nnz = self.size, self._indices.size
-        values = np.bincount(self._position, weights=elemental.ravel(), minlength=nnz + 1)
-        matrix = csc_matrix((values[:nnz], self._indices.copy(), self._indptr.copy()),
-                            shape=(n, n))
-        if not values[:nnz].all():  # exact cancellations leave the structure, as in skfem
-            matrix.eliminate_zeros()
+        n = self.size
+        self._summed += 1
+        if self._summed == 1:  # a single matrix: scipy's summation is cheaper than the map
+            summed = csc_matrix((elemental.ravel(), entry_indices(self._element_unknowns)),
+                                shape=(n + 1, n + 1))
+            matrix = drop_last(summed)
+        else:
+            if self._map is None:
+                self._map = summation_map(self._element_unknowns, n)
+            position, indices, indptr = self._map
+            values = np.bincount(position, weights=elemental.ravel(),
+                                 minlength=indices.size + 1)[:indices.size]
+            matrix = csc_matrix((values, indices.copy(), indptr.copy()), shape=(n, n))
+        matrix.eliminate_zeros()  # exact cancellations leave the structure, as in skfem
         return matrix
 
     def restrict(self, vector):
