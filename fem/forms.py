@@ -32,7 +32,10 @@ def tangent(u, v, w):
     entries ``w.n00``, ``w.n01``, ``w.n11`` (m/H) are computed once per Newton step by
     ``tangent_reluctivity`` rather than once per pair of shape functions."""
     gu, gv = grad(u), grad(v)
-    return gv[0] * (w.n00 * gu[0] + w.n01 * gu[1]) + gv[1] * (w.n01 * gu[0] + w.n11 * gu[1])
+    # written symmetric in u and v (IEEE + and * commute): the element matrices are exactly
+    # symmetric, as fem.system sums all their entries
+    return (w.n00 * (gu[0] * gv[0]) + w.n11 * (gu[1] * gv[1])
+            + w.n01 * (gu[0] * gv[1] + gu[1] * gv[0]))
 
 
 def tangent_reluctivity(nu, dnu, grad_a):
