@@ -46,7 +46,9 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from bench_fem import best_of  # noqa: E402  -- the one timing helper of the benchmarks
 from fem import MagnetostaticProblem, Materials, current_density  # noqa: E402
+from fem.magnetostatic import p2_basis  # noqa: E402
 from fem.materials import MU0  # noqa: E402
+from fem.ordering import nested_dissection  # noqa: E402
 from geometry import MeshSpacing, mesh_section, section_example  # noqa: E402
 from geometry.regions import FILM_NAME, FILM_OUTWARD, MATERIAL, NAMES  # noqa: E402
 
@@ -73,14 +75,15 @@ def boundary_edges(triangles):
 
 
 def netgen_mesh(tagged_mesh):
-    """The same triangles as an ngsolve Mesh, and the mrcal element of each netgen element.
+    """The same triangles as a netgen mesh (no topology yet), and the mrcal element of each
+    netgen element: the counterpart of geometry.TaggedMesh.
 
     One netgen domain per region tag (named as geometry.regions.NAMES), added tag by tag, so
     netgen element k is mrcal element ``order[k]``; the boundary segments are the domain
-    ``OUTER``.
+    ``OUTER``. ``ngsolve.Mesh`` of it builds the edges (as scikit-fem's MeshTri and Dofs do
+    ours), inside the timed assembly.
     """
     import netgen.meshing as nm
-    import ngsolve
 
     mesh = nm.Mesh(dim=2)
     mesh.AddPoints(np.ascontiguousarray(tagged_mesh.points.T))
@@ -96,7 +99,7 @@ def netgen_mesh(tagged_mesh):
     mesh.AddElements(dim=1, index=index,
                      data=np.ascontiguousarray(boundary_edges(tagged_mesh.triangles), np.int32),
                      base=0)
-    return ngsolve.Mesh(mesh), np.concatenate(order)
+    return mesh, np.concatenate(order)
 
 
 def region_coefficients(ng_mesh, tagged_mesh, materials, density_per_ampere):
@@ -111,12 +114,13 @@ def region_coefficients(ng_mesh, tagged_mesh, materials, density_per_ampere):
             ngsolve.CoefficientFunction([float(v) for v in j]))
 
 
-def ngsolve_assembly(ng_mesh, nu, j):
-    """NGSolve's P2 space, stiffness and load: (space, stiffness, load)."""
+def ngsolve_assembly(netgen, nu, j):
+    """NGSolve's mesh topology, P2 space, stiffness and load of a netgen mesh:
+    (space, stiffness, load)."""
     import ngsolve
     from ngsolve import dx, grad
 
-    space = ngsolve.H1(ng_mesh, order=2, dirichlet=OUTER)
+    space = ngsolve.H1(ngsolve.Mesh(netgen), order=2, dirichlet=OUTER)
     u, v = space.TnT()
     stiffness = ngsolve.BilinearForm(space, symmetric=True)
     stiffness += nu * grad(u) * grad(v) * dx
@@ -127,15 +131,21 @@ def ngsolve_assembly(ng_mesh, nu, j):
     return space, stiffness, load
 
 
-def ngsolve_solve(ng_mesh, nu, j, repeat):
-    """NGSolve's assembly (best of ``repeat``) and sparse-Cholesky solve.
+def ngsolve_solve(tagged_mesh, nu, j, repeat):
+    """NGSolve's assembly (best of ``repeat``, each from a fresh export) and sparse-Cholesky
+    solve (its own fill-reducing ordering inside the factorisation).
 
     Returns (A as a GridFunction, assembly s, factorisation s, solve s).
     """
     import ngsolve
 
-    t_assembly, (space, stiffness, load) = best_of(repeat, lambda: ngsolve_assembly(
-        ng_mesh, nu, j))
+    times = []
+    for _ in range(repeat):  # a fresh netgen mesh each time: it keeps the topology it built
+        netgen = netgen_mesh(tagged_mesh)[0]
+        start = time.perf_counter()
+        space, stiffness, load = ngsolve_assembly(netgen, nu, j)
+        times.append(time.perf_counter() - start)
+    t_assembly = min(times)
     start = time.perf_counter()
     inverse = stiffness.mat.Inverse(space.FreeDofs(), inverse="sparsecholesky")
     factored = time.perf_counter()
@@ -170,16 +180,25 @@ def mrcal_assembly(tagged_mesh, materials, density_per_ampere):
 def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat):
     """mrcal's assembly (best of ``repeat``) and solve: (field, assembly s, factor s, solve s).
 
-    The solve includes B at the quadrature points (FieldSolution), NGSolve's does not.
+    As NGSolve's, the solve is the factorisation and the substitutions; B at the quadrature
+    points (FieldSolution) is computed after, untimed.
     """
     t_assembly, (problem, matrix, load) = best_of(repeat, lambda: mrcal_assembly(
         tagged_mesh, materials, density_per_ampere))
     start = time.perf_counter()
     solve = problem.solver(matrix, problem.system.ordered)
     factored = time.perf_counter()
-    field = problem.field(problem.system.expand(solve(load)), 1.0)
+    a = solve(load)
     solved = time.perf_counter()
-    return field, t_assembly, factored - start, solved - factored
+    return problem.field(problem.system.expand(a), 1.0), t_assembly, factored - start, \
+        solved - factored
+
+
+def ordering_time(tagged_mesh, repeat):
+    """Time of mrcal's nested-dissection ordering of the interior dofs alone (best of), s."""
+    basis = p2_basis(tagged_mesh)
+    interior = np.setdiff1d(np.arange(basis.N), basis.get_dofs().flatten())
+    return best_of(repeat, lambda: nested_dissection(basis.doflocs, interior))[0]
 
 
 def resolution_for(unknowns, section):
@@ -202,19 +221,24 @@ def compare_at(unknowns, materials, repeat, hand_path=None):
     mesh = mesh_section(section, MeshSpacing(resolution=resolution))
     density = section.current_density_per_ampere
     start = time.perf_counter()
-    ng_mesh, order = netgen_mesh(mesh)
+    netgen, order = netgen_mesh(mesh)
     t_export = time.perf_counter() - start
-    a, ng_assembly, ng_factor, ng_solve = ngsolve_solve(ng_mesh, *region_coefficients(
+    import ngsolve
+    ng_mesh = ngsolve.Mesh(netgen)
+    a, ng_assembly, ng_factor, ng_solve = ngsolve_solve(mesh, *region_coefficients(
         ng_mesh, mesh, materials, density), repeat)
+    ng_mesh = a.space.mesh
     field, our_assembly, our_factor, our_solve = mrcal_solve(mesh, materials, density, repeat)
+    t_order = ordering_time(mesh, repeat)
     ours, theirs = field.film_means(), ngsolve_film_means(a, ng_mesh, order, mesh)
     difference = max(abs(ours[t][0] - theirs[t]) / theirs[t] for t in FILM_OUTWARD)
     ng_total, our_total = ng_assembly + ng_factor + ng_solve, our_assembly + our_factor + our_solve
     print(f"{field.n_dofs} P2 dofs, {mesh.n_elements} triangles (export to netgen "
           f"{t_export:.2f} s, not counted)")
-    print(f"   assembly (best of {repeat}): mrcal {our_assembly:.3f} s | NGSolve "
-          f"{ng_assembly:.3f} s | ratio "
-          f"{our_assembly / ng_assembly:.2f}x (target <= 1.5x)")
+    print(f"   assembly (best of {repeat}, from the raw triangles: mesh topology, space, forms, "
+          f"matrix and load): mrcal {our_assembly:.3f} s | NGSolve {ng_assembly:.3f} s | ratio "
+          f"{our_assembly / ng_assembly:.2f}x (target <= 1.5x); mrcal's includes its "
+          f"nested-dissection ordering, {t_order:.3f} s, NGSolve orders in its factorisation")
     print(f"   factorisation: mrcal {our_factor:.3f} s | NGSolve {ng_factor:.3f} s; solve: mrcal "
           f"{our_solve * 1e3:.0f} ms | NGSolve {ng_solve * 1e3:.0f} ms")
     print(f"   assembly + solve: mrcal {our_total:.3f} s | NGSolve {ng_total:.3f} s | ratio "
@@ -242,7 +266,9 @@ def compare_at(unknowns, materials, repeat, hand_path=None):
 
 HAND_DRIVER = """
 import json, sys
-sys.path[:0] = [sys.argv[1], sys.argv[1] + '/benchmarks']
+sys.path[:0] = [sys.argv[1]]
+import fem, geometry  # the earlier mrcal's packages, imported before this run's are on the path
+sys.path.append(sys.argv[4])  # this run's benchmarks: both codes timed by the same functions
 from threadpoolctl import threadpool_limits
 from fem import Materials
 from geometry import MeshSpacing, mesh_section, section_example
@@ -275,8 +301,9 @@ def checked_out(revision):
 def run_hand_path(folder, resolution, repeat):
     """The earlier mrcal in ``folder`` on the mesh of ``resolution``: its times and film means."""
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder}
+    here = str(pathlib.Path(__file__).resolve().parent)
     out = subprocess.run([sys.executable, "-c", HAND_DRIVER, folder, repr(float(resolution)),
-                          str(repeat)], check=True, capture_output=True, text=True, env=env)
+                          str(repeat), here], check=True, capture_output=True, text=True, env=env)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -324,6 +351,8 @@ def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3, hand_p
         folder = None if hand_path is None else stack.enter_context(checked_out(hand_path))
         if folder is not None:
             print(f"   and mrcal's hand-written FEM of commit {hand_path} (a subprocess)")
+        if ngsolve_threads > 1:  # SetNumThreads alone leaves NGSolve sequential
+            stack.enter_context(ngsolve.TaskManager())
         return [compare_at(n, materials, repeat, folder) for n in unknowns]
 
 
