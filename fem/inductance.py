@@ -57,7 +57,7 @@ def flux_linkage(problem, field):
         if cells.size == 0:
             continue
         basis = restricted(problem.basis, cells)
-        density = problem.at_points(problem.unit_density)[cells]
+        density = problem.at_points(problem.unit_density[cells])  # element-fastest
         total += float(problem.formulation.linkage.assemble(
             basis, a=interpolate(basis, field.a), j=density))
     return total

@@ -204,8 +204,12 @@ class MagnetostaticProblem:
         return np.asarray(self.basis.global_coordinates())
 
     def at_points(self, per_element):
-        """A P0 field (n_elements,) at the quadrature points, shape (n_elements, n_points)."""
-        return np.broadcast_to(np.asarray(per_element)[:, None], self.basis.dx.shape)
+        """A P0 field (n_elements,) at the quadrature points, shape (n_elements, n_points),
+        stored element-fastest as the basis (fem.mesh.element_fastest): a broadcast view would
+        leave scikit-fem's sums over the points on the slow layout."""
+        per_element = np.asarray(per_element)
+        return np.asfortranarray(np.broadcast_to(per_element[:, None],
+                                                 (per_element.size, self.basis.dx.shape[1])))
 
     def reluctivity(self, b2=None):
         """nu (m/H) and d nu / d(|B|^2) (m/(H T^2)) at the quadrature points at |B|^2 ``b2``

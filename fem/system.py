@@ -53,7 +53,7 @@ def drop_last(matrix):
 
 
 def summation_map(element_unknowns, n):
-    """Where each entry of the element matrices is summed in the interior CSC matrix.
+    """The order in which scipy sums the element matrices into the interior CSC matrix.
 
     Parameters
     ----------
@@ -64,15 +64,19 @@ def summation_map(element_unknowns, n):
 
     Returns
     -------
-    position : ndarray of intp, shape (n_local * n_local * n_elements,)
-        Index in the CSC data of each COO entry, or nnz for an entry on a dropped dof.
+    order : ndarray of intp
+        The COO entries (entry [j, i, e] is row i, column j of element e) off the dropped
+        dofs, in scipy's order: by column, by row, duplicates as its sort leaves them.
+    slot : ndarray of intp, same shape, non-decreasing
+        Index in the CSC data where each of them is summed.
     indices, indptr : ndarray of int32
         The CSC pattern of the interior matrix (rows sorted in each column).
 
     scipy's COO -> CSC conversion is a counting sort by column that keeps each column's entries
-    in input order; told that the COO data has no duplicates, it keeps them, so with the entry
-    numbers as (integer) data and each column's rows sorted, the duplicates of a (row, column)
-    sit side by side and the first of each run is its place in the summed pattern.
+    in input order, then sorts each column by row; told that the COO data has no duplicates,
+    it keeps them, so with the entry numbers as (integer) data it hands back the order in
+    which its own summation of the same COO (``csc_matrix((data, (rows, cols)))``) adds them.
+    ``np.bincount(slot, data[order])`` adds in that order from 0: the same matrix to the bit.
     """
     rows, cols = entry_indices(element_unknowns)
     coo = coo_matrix((np.arange(rows.size), (rows, cols)), shape=(n + 1, n + 1))
@@ -82,19 +86,15 @@ def summation_map(element_unknowns, n):
     grouped.sort_indices()
     end = grouped.indptr[n]  # column n (a dropped dof) is last
     indices, numbers = grouped.indices[:end], grouped.data[:end]
-    inner = indices < n
     first = np.empty(end, dtype=bool)
     np.not_equal(indices[1:], indices[:-1], out=first[1:])
     first[grouped.indptr[:n]] = True  # every column holds its diagonal: none is empty
+    inner = indices < n  # row n (a dropped dof) is last in its column
     first &= inner
-    place = np.cumsum(first, dtype=np.intp)
-    nnz = int(place[-1])
-    place -= 1
-    place[~inner] = nnz
-    position = np.full(rows.size, nnz, dtype=np.intp)
-    position[numbers] = place
-    indptr = np.append(place[grouped.indptr[:n]], nnz).astype(np.int32)
-    return position, indices[first], indptr
+    slot = np.cumsum(first, dtype=np.intp)
+    slot -= 1
+    indptr = np.append(slot[grouped.indptr[:n]], slot[-1] + 1).astype(np.int32)
+    return numbers[inner], slot[inner], indices[first], indptr
 
 
 class InteriorSystem:
@@ -169,9 +169,8 @@ class InteriorSystem:
         else:
             if self._map is None:
                 self._map = summation_map(self._element_unknowns, n)
-            position, indices, indptr = self._map
-            values = np.bincount(position, weights=elemental.ravel(),
-                                 minlength=indices.size + 1)[:indices.size]
+            order, slot, indices, indptr = self._map
+            values = np.bincount(slot, weights=elemental.ravel()[order], minlength=indices.size)
             matrix = csc_matrix((values, indices.copy(), indptr.copy()), shape=(n, n))
         matrix.eliminate_zeros()  # exact cancellations leave the structure, as in skfem
         return matrix
