@@ -149,6 +149,46 @@ def test_interior_system_off_a_lattice_keeps_the_natural_order():
     assert abs(matrix - K_ii).max() < 1e-12 * abs(K_ii).max()
 
 
+def test_every_matrix_of_a_topology_is_scipys_summation_to_the_bit(section_mesh):
+    # the first matrix of a system is scipy's COO -> CSC summation, the later ones np.bincount
+    # through the kept map (fem.system.summation_map) in scipy's own order: the same bits, on
+    # the lattice (nested-dissection order) and off it (natural order). Any other order of
+    # the additions would differ at round-off, ~1e-16, which array_equal sees.
+    off_lattice = MeshTri(*unstructured_mesh())
+    for basis in (MagnetostaticProblem(section_mesh, Materials(), DENSITY).basis,
+                  Basis(off_lattice.with_boundaries({FAR: off_lattice.boundary_facets()}),
+                        ElementTriP2(), intorder=2)):
+        boundary = basis.get_dofs().flatten()
+        system = InteriorSystem(basis, boundary)
+        rng = np.random.default_rng(5)
+        nu = rng.uniform(1.0, 2.0, basis.nelems)[:, None] * np.ones(basis.dx.shape)
+        elemental = weighted_laplacian.elemental(basis, nu=nu).data.reshape(6, 6, -1)
+        first, second, third = (system.matrix(elemental) for _ in range(3))
+        for later in (second, third):
+            assert np.array_equal(later.indptr, first.indptr)
+            assert np.array_equal(later.indices, first.indices)
+            assert np.array_equal(later.data, first.data)
+        K_ii, *_ = condense(weighted_laplacian.assemble(basis, nu=nu), D=boundary)
+        interior = np.setdiff1d(np.arange(basis.N), boundary)
+        local = np.searchsorted(interior, system.unknowns)  # K_ii in the system's order
+        reference = K_ii[local][:, local]
+        assert abs(second - reference).max() < 1e-12 * abs(reference).max()  # summation order
+
+
+def test_the_element_fastest_basis_keeps_scikit_fems_element_matrices(section_mesh):
+    # fem.mesh.element_fastest changes the layout of the gradients only: the solver's element
+    # matrices equal those of a plain scikit-fem Basis of the same mesh, to round-off of the
+    # forms' two ways of writing the dot product (einsum here)
+    problem = MagnetostaticProblem(section_mesh, Materials(), DENSITY)
+    gradient = problem.basis.basis[0][0].grad[0]
+    assert gradient.strides[0] == gradient.itemsize  # consecutive elements side by side
+    nu = problem.reluctivity()[0]
+    ours = problem.element_matrices(problem.formulation.stiffness, problem.basis, nu=nu)
+    plain = Basis(problem.basis.mesh, ElementTriP2(), intorder=2)
+    ref = weighted_laplacian.elemental(plain, nu=np.ascontiguousarray(nu)).data
+    assert np.allclose(ours.ravel(), ref, rtol=0, atol=1e-14 * abs(ref).max())
+
+
 def test_lattice_check_declines_a_repeated_point():
     # as many points as lattice sites, but (1, 0) missing and (0, 0) twice
     points = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
