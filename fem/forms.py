@@ -68,10 +68,14 @@ def linkage(w):
 
 
 # nthreads: the 36 local-matrix entries of P2 split over two threads (numpy releases the GIL),
-# 0.144 s -> 0.085 s for the stiffness at 200k unknowns (benchmarks/peers_ngsolve.py), which a
-# linear sweep assembles in one process. The tangent stays on one thread: a saturating sweep
-# already runs two processes on the two cores (mrcal.calibration.sweep.default_workers), and
-# the vectors are too cheap to gain from threads.
+# 0.144 s -> 0.085 s for the stiffness at 200k unknowns before the gradients were stored
+# element-fastest (fem.mesh.element_fastest); since then the arithmetic of the 36 entries is
+# about 0.04 s there and what is left of BilinearForm.elemental is scikit-fem's own
+# single-threaded bookkeeping (its COO rows and columns, two copies of the data), so on the
+# loaded 2-core machine 0, 1 and 2 threads measured within the noise (0.17-0.18 s, best of 7).
+# A linear sweep assembles in one process, so the threads stay. The tangent stays on one
+# thread: a saturating sweep already runs two processes on the two cores
+# (mrcal.calibration.sweep.default_workers), and the vectors are too cheap to gain from threads.
 ASSEMBLY_THREADS = 2
 STIFFNESS = BilinearForm(stiffness, nthreads=ASSEMBLY_THREADS)
 TANGENT = BilinearForm(tangent)
