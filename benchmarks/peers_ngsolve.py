@@ -3,6 +3,7 @@
     python benchmarks/peers_ngsolve.py                       # about 200k and 800k unknowns
     python benchmarks/peers_ngsolve.py --unknowns 2e5        # one size
     python benchmarks/peers_ngsolve.py --hand-path 828e9d4   # and the former hand-written path
+    python benchmarks/peers_ngsolve.py --stages              # where mrcal's set-up time goes
 
 ``--hand-path REV`` adds a third code in the same run: mrcal's hand-written P2 assembly of
 commit REV (before the FEM came back onto scikit-fem, issue 19), taken out of git with
@@ -194,6 +195,67 @@ def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat):
         solved - factored
 
 
+def assembly_stages(tagged_mesh, materials, density_per_ampere):
+    """Wall time of each stage of mrcal's set-up from the tagged mesh, s (one pass, in order):
+    the pieces MagnetostaticProblem and its InteriorSystem run, then two more matrices (the
+    summation map, and a matrix through the kept map)."""
+    from fem.formulation import Planar
+    from fem.materials import material_groups, region_materials, reluctivity
+    from fem.mesh import FAR, basis_of, far_facets, named, p2_numbering, topology
+    from fem.system import InteriorSystem
+
+    forms, times, clock = Planar(), {}, [time.perf_counter()]
+
+    def done(stage):
+        clock.append(time.perf_counter())
+        times[stage] = clock[-1] - clock[-2]
+
+    mesh = topology(tagged_mesh)
+    done("MeshTri")
+    dofs = p2_numbering(mesh)
+    done("facets and Dofs")
+    mesh = named(mesh, tagged_mesh, far_facets(mesh, tagged_mesh.far_boundary))
+    done("regions, far facets")
+    basis = basis_of(mesh, dofs, forms.quadrature_order)
+    done("Basis")
+    system = InteriorSystem(basis, basis.get_dofs(FAR).flatten())
+    done("ordering and system")
+    groups = material_groups(tagged_mesh.tags,
+                             region_materials(materials, tagged_mesh.regions.materials()))
+    nu = reluctivity(groups, np.zeros_like(basis.dx))[0]
+    done("reluctivity")
+    elemental = forms.stiffness.elemental(basis, nu=nu).data.reshape(6, 6, -1)
+    done("BilinearForm.elemental")
+    j = current_density(tagged_mesh.tags, density_per_ampere)
+    forms.source.assemble(basis, j=np.asfortranarray(np.broadcast_to(j[:, None],
+                                                                       basis.dx.shape)))
+    done("load")
+    system.matrix(elemental)
+    done("first matrix (scipy)")
+    system.matrix(elemental)
+    done("second matrix (+ the map, once)")
+    system.matrix(elemental)
+    done("later matrix (kept map)")
+    return times
+
+
+def print_stages(unknowns, materials, repeat):
+    """Best-of-``repeat`` stage times of mrcal's set-up and their shares of one linear matrix."""
+    section = section_example(EXTREME)
+    mesh = mesh_section(section, MeshSpacing(resolution=resolution_for(unknowns, section)))
+    runs = [assembly_stages(mesh, materials, section.current_density_per_ampere)
+            for _ in range(repeat)]
+    best = {stage: min(run[stage] for run in runs) for stage in runs[0]}
+    single = sum(t for stage, t in best.items() if "second" not in stage and "later" not in stage)
+    print(f"mrcal set-up by stage at about {unknowns:.0f} unknowns (best of {repeat}; load "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
+    for stage, t in best.items():
+        share = f"{100 * t / single:4.0f} %" if "second" not in stage and "later" not in stage \
+            else "      "
+        print(f"   {stage:34s} {t:7.3f} s {share}")
+    print(f"   {'one linear matrix and load':34s} {single:7.3f} s")
+
+
 def ordering_time(tagged_mesh, repeat):
     """Time of mrcal's nested-dissection ordering of the interior dofs alone (best of), s."""
     basis = p2_basis(tagged_mesh)
@@ -377,7 +439,13 @@ def main():
     parser.add_argument("--hand-path", metavar="REV", default=None,
                         help="also time the FEM of this git revision (e.g. 828e9d4)")
     parser.add_argument("--ngsolve-threads", type=int, default=1)
+    parser.add_argument("--stages", action="store_true",
+                        help="only mrcal's set-up time by stage (no NGSolve)")
     args = parser.parse_args()
+    if args.stages:
+        for n in args.unknowns:
+            print_stages(n, Materials(), args.repeat)
+        return
     run_ngsolve_comparison(args.unknowns, repeat=args.repeat, hand_path=args.hand_path,
                            ngsolve_threads=args.ngsolve_threads)
 

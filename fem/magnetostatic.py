@@ -8,6 +8,16 @@ reluctivity evaluated at the quadrature points from each region's material objec
 scikit-fem objects stay inside this package. When every material is linear, ``solve_currents``
 solves once and scales (exact); otherwise each current is solved by Newton's method
 (fem.newton).
+
+Where the set-up time goes (fresh mesh of 800k unknowns, one linear matrix, best of 2, on the
+2-core machine at a load of 8, so shares rather than seconds): ``BilinearForm.elemental`` 29 %
+(with the gradients element-fastest, fem.mesh.element_fastest, mostly scikit-fem's own COO
+rows, columns and data copies), the first COO -> CSC summation 25 % (fem.system), the
+``Basis`` 20 % (its einsums, and the one layout copy), scikit-fem's facets and ``Dofs`` 15 %
+(``np.unique(axis=1)``; a kept system lends its ``Dofs`` to later meshes of the topology, which
+then build no facets), the nested-dissection ordering and the system 6 %, the load, regions
+and reluctivity the rest. Measured by the stage timer behind benchmarks/peers_ngsolve.py's
+figures.
 """
 
 from dataclasses import dataclass, replace

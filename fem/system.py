@@ -8,10 +8,14 @@ of each P2 element). Every eccentric mesh of one section has the same topology
   all sent to one extra row and column n that is dropped) is computed once, and the first
   matrix is summed by scipy's compiled COO -> CSC conversion;
 * from the second matrix of the topology on, the place of every COO entry in the CSC data is
-  kept (``summation_map``, scipy's counting sort run once on the entry numbers), and each
-  matrix is one ``np.bincount`` of the element data into the kept pattern: no sort, no
-  duplicate summation, no transpose. At 200k unknowns 0.34 s -> 0.02 s per matrix, the map
-  itself about 0.15 s, once (one run on a loaded 2-core machine).
+  kept (``summation_map``, scipy's conversion run once on the entry numbers), and each matrix
+  is one gather and one ``np.bincount`` of the element data in scipy's own order: no sort, no
+  duplicate summation, no transpose, and the same bits as the first matrix.
+
+Measured on the 2-core machine loaded by other work (ratios count): at 200k unknowns the first
+matrix 0.11-0.22 s (the former 21-entry summation plus L + L^T: 0.34 s), the map 0.4-0.5 s once,
+each later matrix 0.02-0.05 s; at 800k, 3.5 s, 9 s and 0.7 s at a load of 8 on 2 cores. The
+map therefore waits for the second matrix: a single linear solve never builds it.
 
 This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
 value is 0) in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
