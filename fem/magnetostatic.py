@@ -16,8 +16,7 @@ rows, columns and data copies), the first COO -> CSC summation 25 % (fem.system)
 ``Basis`` 20 % (its einsums, and the one layout copy), scikit-fem's facets and ``Dofs`` 15 %
 (``np.unique(axis=1)``; a kept system lends its ``Dofs`` to later meshes of the topology, which
 then build no facets), the nested-dissection ordering and the system 6 %, the load, regions
-and reluctivity the rest. Measured by the stage timer behind benchmarks/peers_ngsolve.py's
-figures.
+and reluctivity the rest (benchmarks/peers_ngsolve.py --stages).
 """
 
 from dataclasses import dataclass, replace

@@ -7,9 +7,9 @@ of each P2 element). Every eccentric mesh of one section has the same topology
 * the unknown of each local dof (in the fill-reducing order of fem.ordering, the Dirichlet dofs
   all sent to one extra row and column n that is dropped) is computed once, and the first
   matrix is summed by scipy's compiled COO -> CSC conversion;
-* from the second matrix of the topology on, the place of every COO entry in the CSC data is
-  kept (``summation_map``, scipy's conversion run once on the entry numbers), and each matrix
-  is one gather and one ``np.bincount`` of the element data in scipy's own order: no sort, no
+* from the second matrix of the topology on, the order in which scipy adds the COO entries,
+  and where, is kept (``summation_map``, scipy's conversion run once on the entry numbers),
+  and each matrix is one gather and one ``np.bincount`` of the element data: no sort, no
   duplicate summation, no transpose, and the same bits as the first matrix.
 
 Measured on the 2-core machine loaded by other work (ratios count): at 200k unknowns the first
