@@ -14,14 +14,21 @@ imports it. Both codes solve the same discrete problem: the default section at t
 eccentricity, mrcal's triangles exported to a netgen mesh (one domain per region of
 geometry.regions), P2 Lagrange elements, the reluctivity and the coil current density of each
 region (with the sign pattern of geometry.regions.COIL_CURRENT_SIGN), A_z = 0 on the outer
-boundary. NGSolve runs on 1 thread with its sparse Cholesky factorisation; mrcal with its
-default solver (fem.linear_solver).
+boundary. NGSolve runs on 1 thread (``--ngsolve-threads N`` opens its TaskManager: N threads
+without it do nothing) with its sparse Cholesky factorisation; mrcal with its default solver
+(fem.linear_solver), its element matrices on fem.forms.ASSEMBLY_THREADS threads, its BLAS on 1.
+The hand path runs in a subprocess with its own packages but this file's timing functions.
 
-For each size it prints, measured in one run:
-  * assembly: mrcal from the tagged mesh to the interior matrix and load in solver order
-    (basis, element matrices, sparsity pattern, ordering), against NGSolve's H1 space and
-    BilinearForm / LinearForm assembly on the exported mesh (the export itself is not counted);
-  * solve: factorisation and solve, each;
+For each size it prints, measured in one run, like with like:
+  * assembly: each code from its raw triangles to the interior matrix and load. mrcal from the
+    tagged mesh: the MeshTri and its facets and Dofs, the basis, the sparsity and ordering,
+    element matrices, summation, load; NGSolve from the exported netgen mesh (the export is not
+    counted, and is redone before each timing so that no topology built by an earlier wrap is
+    reused): ``ngsolve.Mesh`` (its edges), the H1 space, BilinearForm / LinearForm assembly. mrcal's
+    nested-dissection ordering is inside its assembly (its time is printed), NGSolve's
+    minimum-degree ordering inside its factorisation;
+  * solve: factorisation and solve, each; B at the quadrature points is computed after, untimed,
+    for both (mrcal's FieldSolution, NGSolve's film means);
   * assembly + solve, and the ratios mrcal / NGSolve (targets of issue 19: assembly <= 1.5x,
     assembly + solve <= 1.2x, at 200k and 800k unknowns);
   * the film means of |B| of both, and their largest relative difference: both integrate with
@@ -141,7 +148,7 @@ def ngsolve_solve(tagged_mesh, nu, j, repeat):
     import ngsolve
 
     times = []
-    for _ in range(repeat):  # a fresh netgen mesh each time: it keeps the topology it built
+    for _ in range(repeat):  # a fresh netgen mesh each time: no topology of an earlier wrap
         netgen = netgen_mesh(tagged_mesh)[0]
         start = time.perf_counter()
         space, stiffness, load = ngsolve_assembly(netgen, nu, j)
