@@ -130,7 +130,7 @@ def one_solve(repeat):
     print(f"   mesh {t_mesh * 1e3:.1f} ms | P2 basis {t_basis * 1e3:.1f} ms | problem set-up "
           f"(basis, load, stiffness, pattern) {t_fresh * 1e3:.1f} ms, with the pattern of the "
           f"concentric mesh reused {t_reuse * 1e3:.1f} ms ({t_fresh / t_reuse:.1f}x)")
-    print(f"   interior matrix from the kept entry rows and columns {t_matrix * 1e3:.1f} ms; "
+    print(f"   interior matrix through the kept summation map {t_matrix * 1e3:.1f} ms; "
           f"baseline skfem assemble + condense + permute {t_condense * 1e3:.1f} ms "
           f"({t_condense / t_matrix:.0f}x)")
     print(f"   whole assembly (set-up, matrix, load) {t_assembly * 1e3:.1f} ms; baseline skfem "
