@@ -9,14 +9,14 @@ scikit-fem objects stay inside this package. When every material is linear, ``so
 solves once and scales (exact); otherwise each current is solved by Newton's method
 (fem.newton).
 
-Where the set-up time goes (fresh mesh of 800k unknowns, one linear matrix, best of 2, on the
-2-core machine at a load of 8, so shares rather than seconds): ``BilinearForm.elemental`` 29 %
-(with the gradients element-fastest, fem.mesh.element_fastest, mostly scikit-fem's own COO
-rows, columns and data copies), the first COO -> CSC summation 25 % (fem.system), the
-``Basis`` 20 % (its einsums, and the one layout copy), scikit-fem's facets and ``Dofs`` 15 %
+Where the set-up time goes (fresh mesh of 800k unknowns, one linear matrix and load, 1.37 s,
+best of 2 at a load of 2.6 on the 2-core machine; benchmarks/peers_ngsolve.py --stages): the
+first COO -> CSC summation 27 % (fem.system), scikit-fem's facets and ``Dofs`` 20 %
 (``np.unique(axis=1)``; a kept system lends its ``Dofs`` to later meshes of the topology, which
-then build no facets), the nested-dissection ordering and the system 6 %, the load, regions
-and reluctivity the rest (benchmarks/peers_ngsolve.py --stages).
+then build no facets), ``BilinearForm.elemental`` 19 % (with the gradients element-fastest,
+fem.mesh.element_fastest, mostly scikit-fem's own COO rows, columns and data copies), the
+``Basis`` 19 % (its einsums, and the one layout copy), the nested-dissection ordering and the
+system 7 %, the load, regions and reluctivity the rest. The shares at 200k are the same.
 """
 
 from dataclasses import dataclass, replace

@@ -12,10 +12,11 @@ of each P2 element). Every eccentric mesh of one section has the same topology
   and each matrix is one gather and one ``np.bincount`` of the element data: no sort, no
   duplicate summation, no transpose, and the same bits as the first matrix.
 
-Measured on the 2-core machine loaded by other work (ratios count): at 200k unknowns the first
-matrix 0.11-0.22 s (the former 21-entry summation plus L + L^T: 0.34 s), the map 0.4-0.5 s once,
-each later matrix 0.02-0.05 s; at 800k, 3.5 s, 9 s and 0.7 s at a load of 8 on 2 cores. The
-map therefore waits for the second matrix: a single linear solve never builds it.
+Measured at a load of 2.6 on the 2-core machine (benchmarks/peers_ngsolve.py --stages): at
+200k unknowns the first matrix 0.083 s (the former 21-entry summation plus L + L^T: 0.34 s in
+a louder hour), the second with the map 0.22 s, each later one 0.025 s; at 800k 0.37 s, 0.77 s
+and 0.11 s. The map therefore waits for the second matrix: a single linear solve never
+builds it.
 
 This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
 value is 0) in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
