@@ -253,12 +253,12 @@ def print_stages(unknowns, materials, repeat):
     runs = [assembly_stages(mesh, materials, section.current_density_per_ampere)
             for _ in range(repeat)]
     best = {stage: min(run[stage] for run in runs) for stage in runs[0]}
-    single = sum(t for stage, t in best.items() if "second" not in stage and "later" not in stage)
+    repeated = {"second matrix (+ the map, once)", "later matrix (kept map)"}
+    single = sum(t for stage, t in best.items() if stage not in repeated)
     print(f"mrcal set-up by stage at about {unknowns:.0f} unknowns (best of {repeat}; load "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
     for stage, t in best.items():
-        share = f"{100 * t / single:4.0f} %" if "second" not in stage and "later" not in stage \
-            else "      "
+        share = "" if stage in repeated else f"{100 * t / single:4.0f} %"
         print(f"   {stage:34s} {t:7.3f} s {share}")
     print(f"   {'one linear matrix and load':34s} {single:7.3f} s")
 
