@@ -32,7 +32,10 @@ def tangent(u, v, w):
     entries ``w.n00``, ``w.n01``, ``w.n11`` (m/H) are computed once per Newton step by
     ``tangent_reluctivity`` rather than once per pair of shape functions."""
     gu, gv = grad(u), grad(v)
-    return gv[0] * (w.n00 * gu[0] + w.n01 * gu[1]) + gv[1] * (w.n01 * gu[0] + w.n11 * gu[1])
+    # written symmetric in u and v (IEEE + and * commute): the element matrices are exactly
+    # symmetric, as fem.system sums all their entries
+    return (w.n00 * (gu[0] * gv[0]) + w.n11 * (gu[1] * gv[1])
+            + w.n01 * (gu[0] * gv[1] + gu[1] * gv[0]))
 
 
 def tangent_reluctivity(nu, dnu, grad_a):
@@ -65,10 +68,14 @@ def linkage(w):
 
 
 # nthreads: the 36 local-matrix entries of P2 split over two threads (numpy releases the GIL),
-# 0.144 s -> 0.085 s for the stiffness at 200k unknowns (benchmarks/peers_ngsolve.py), which a
-# linear sweep assembles in one process. The tangent stays on one thread: a saturating sweep
-# already runs two processes on the two cores (mrcal.calibration.sweep.default_workers), and
-# the vectors are too cheap to gain from threads.
+# 0.144 s -> 0.085 s for the stiffness at 200k unknowns before the gradients were stored
+# element-fastest (fem.mesh.element_fastest); since then the arithmetic of the 36 entries is
+# about 0.04 s there and what is left of BilinearForm.elemental is scikit-fem's own
+# single-threaded bookkeeping (its COO rows and columns, two copies of the data), so on the
+# loaded 2-core machine 0, 1 and 2 threads measured within the noise (0.17-0.18 s, best of 7).
+# A linear sweep assembles in one process, so the threads stay. The tangent stays on one
+# thread: a saturating sweep already runs two processes on the two cores
+# (mrcal.calibration.sweep.default_workers), and the vectors are too cheap to gain from threads.
 ASSEMBLY_THREADS = 2
 STIFFNESS = BilinearForm(stiffness, nthreads=ASSEMBLY_THREADS)
 TANGENT = BilinearForm(tangent)

@@ -8,6 +8,15 @@ reluctivity evaluated at the quadrature points from each region's material objec
 scikit-fem objects stay inside this package. When every material is linear, ``solve_currents``
 solves once and scales (exact); otherwise each current is solved by Newton's method
 (fem.newton).
+
+Where the set-up time goes (fresh mesh of 800k unknowns, one linear matrix and load, 1.37 s,
+best of 2 at a load of 2.6 on the 2-core machine; benchmarks/peers_ngsolve.py --stages): the
+first COO -> CSC summation 27 % (fem.system), scikit-fem's facets and ``Dofs`` 20 %
+(``np.unique(axis=1)``; a kept system lends its ``Dofs`` to later meshes of the topology, which
+then build no facets), ``BilinearForm.elemental`` 19 % (with the gradients element-fastest,
+fem.mesh.element_fastest, mostly scikit-fem's own COO rows, columns and data copies), the
+``Basis`` 19 % (its einsums, and the one layout copy), the nested-dissection ordering and the
+system 7 %, the load, regions and reluctivity the rest. The shares at 200k are the same.
 """
 
 from dataclasses import dataclass, replace
@@ -204,13 +213,17 @@ class MagnetostaticProblem:
         return np.asarray(self.basis.global_coordinates())
 
     def at_points(self, per_element):
-        """A P0 field (n_elements,) at the quadrature points, shape (n_elements, n_points)."""
-        return np.broadcast_to(np.asarray(per_element)[:, None], self.basis.dx.shape)
+        """A P0 field (n_elements,) at the quadrature points, shape (n_elements, n_points),
+        stored element-fastest as the basis (fem.mesh.element_fastest): a broadcast view would
+        leave scikit-fem's sums over the points on the slow layout."""
+        per_element = np.asarray(per_element)
+        return np.asfortranarray(np.broadcast_to(per_element[:, None],
+                                                 (per_element.size, self.basis.dx.shape[1])))
 
     def reluctivity(self, b2=None):
         """nu (m/H) and d nu / d(|B|^2) (m/(H T^2)) at the quadrature points at |B|^2 ``b2``
         (T^2, default 0)."""
-        return reluctivity(self.materials, np.zeros(self.basis.dx.shape) if b2 is None else b2)
+        return reluctivity(self.materials, np.zeros_like(self.basis.dx) if b2 is None else b2)
 
     @staticmethod
     def element_matrices(form, basis, **fields):
@@ -242,6 +255,7 @@ class MagnetostaticProblem:
         local = DiscreteField(np.asarray(a)[saturating], a.grad[:, saturating])
         fields = self.formulation.tangent_fields(nu[saturating], dnu[saturating], local,
                                                  self.points[:, saturating])
+        fields = {k: np.asfortranarray(v) for k, v in fields.items()}  # the basis' layout
         entries = kept.copy()
         entries[:, :, saturating] = self.element_matrices(self.formulation.tangent, basis,
                                                           **fields)

@@ -1,24 +1,105 @@
-"""The interior system of A = 0 on the Dirichlet dofs, with its summation pattern kept.
+"""The interior system of A = 0 on the Dirichlet dofs, with its summation map kept.
 
-scikit-fem's ``BilinearForm.elemental`` gives the element matrices as COO data; every eccentric
-mesh of one section has the same topology (geometry.mesher) and every Newton step the same
-matrix structure, so the row and column of each entry in the condensed system (in the
-fill-reducing order of fem.ordering) are computed once here, and each matrix is the same COO
-data re-summed by scipy's compiled COO -> CSC conversion.
+scikit-fem's ``BilinearForm.elemental`` gives the element matrices as COO data (all 36 entries
+of each P2 element). Every eccentric mesh of one section has the same topology
+(geometry.mesher) and every Newton step the same matrix structure, so:
+
+* the unknown of each local dof (in the fill-reducing order of fem.ordering, the Dirichlet dofs
+  all sent to one extra row and column n that is dropped) is computed once, and the first
+  matrix is summed by scipy's compiled COO -> CSC conversion;
+* from the second matrix of the topology on, the order in which scipy adds the COO entries,
+  and where, is kept (``summation_map``, scipy's conversion run once on the entry numbers),
+  and each matrix is one gather and one ``np.bincount`` of the element data: no sort, no
+  duplicate summation, no transpose, and the same bits as the first matrix.
+
+Measured at a load of 2.6 on the 2-core machine (benchmarks/peers_ngsolve.py --stages): at
+200k unknowns the first matrix 0.083 s (the former 21-entry summation plus L + L^T: 0.34 s in
+a louder hour), the second with the map 0.22 s, each later one 0.025 s; at 800k 0.37 s, 0.77 s
+and 0.11 s. The map therefore waits for the second matrix: a single linear solve never
+builds it.
 
 This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
-value is 0), in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
-matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s, a third of the
-assembly (measured by benchmarks/bench_fem.py, part 1). scipy's L + L^T drops the entries that
-cancel exactly, as scikit-fem's assembly does, so the factorisation sees the same structure. tests/test_fem_assembly.py
-checks the matrix against scikit-fem's ``assemble`` + ``condense``.
+value is 0) in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
+matrix at 200k unknowns, and the nested-dissection permutation another 0.05 s. Entries that
+cancel exactly are dropped (``eliminate_zeros``), as scikit-fem's assembly does, so the
+factorisation sees the same structure. tests/test_fem_assembly.py checks the matrix against
+scikit-fem's ``assemble`` + ``condense``.
 """
 
 import numpy as np
-from scipy.sparse import csc_matrix
+from scipy.sparse import coo_matrix, csc_matrix
 
 from fem.mesh import FAR
 from fem.ordering import nested_dissection
+
+
+def entry_indices(element_unknowns):
+    """Row and column of each COO entry (entry [j, i, e] is row i, column j of element e).
+
+    Parameters
+    ----------
+    element_unknowns : ndarray of int32, shape (n_local, n_elements)
+        Unknown of each local dof of each element.
+    """
+    shape = (element_unknowns.shape[0],) + element_unknowns.shape
+    return (np.broadcast_to(element_unknowns[None], shape).ravel(),
+            np.broadcast_to(element_unknowns[:, None], shape).ravel())
+
+
+def drop_last(matrix):
+    """The canonical CSC ``matrix`` (n + 1, n + 1) without its last row and column (each of
+    its first n columns holding its diagonal)."""
+    n = matrix.shape[0] - 1
+    ends = matrix.indptr[1:n + 1]
+    dropped = np.concatenate(([0], np.cumsum(matrix.indices[ends - 1] == n)))  # rows sorted
+    inner = matrix.indices[:ends[-1]] < n
+    return csc_matrix((matrix.data[:ends[-1]][inner], matrix.indices[:ends[-1]][inner],
+                       matrix.indptr[:n + 1] - dropped), shape=(n, n))
+
+
+def summation_map(element_unknowns, n):
+    """The order in which scipy sums the element matrices into the interior CSC matrix.
+
+    Parameters
+    ----------
+    element_unknowns : ndarray of int32, shape (n_local, n_elements)
+        Unknown of each local dof, n for a dropped (Dirichlet) dof.
+    n : int
+        Number of unknowns.
+
+    Returns
+    -------
+    order : ndarray of intp
+        The COO entries (entry [j, i, e] is row i, column j of element e) off the dropped
+        dofs, in scipy's order: by column, by row, duplicates as its sort leaves them.
+    slot : ndarray of intp, same shape, non-decreasing
+        Index in the CSC data where each of them is summed.
+    indices, indptr : ndarray of int32
+        The CSC pattern of the interior matrix (rows sorted in each column).
+
+    scipy's COO -> CSC conversion is a counting sort by column that keeps each column's entries
+    in input order, then sorts each column by row; told that the COO data has no duplicates,
+    it keeps them, so with the entry numbers as (integer) data it hands back the order in
+    which its own summation of the same COO (``csc_matrix((data, (rows, cols)))``) adds them.
+    ``np.bincount(slot, data[order])`` adds in that order from 0: the same matrix to the bit.
+    """
+    rows, cols = entry_indices(element_unknowns)
+    coo = coo_matrix((np.arange(rows.size), (rows, cols)), shape=(n + 1, n + 1))
+    coo.has_canonical_format = True  # keep the duplicates: their entry numbers are the map
+    grouped = coo.tocsc()
+    grouped.has_sorted_indices = False
+    grouped.sort_indices()
+    end = grouped.indptr[n]  # column n (a dropped dof) is last
+    indices, numbers = grouped.indices[:end], grouped.data[:end]
+    first = np.empty(end, dtype=bool)
+    np.not_equal(indices[1:], indices[:-1], out=first[1:])
+    first[grouped.indptr[:n]] = True  # every column holds its diagonal: none is empty
+    inner = indices < n  # row n (a dropped dof) is last in its column
+    first &= inner
+    slot = np.cumsum(first, dtype=np.intp)
+    slot -= 1
+    indptr = np.append(slot[grouped.indptr[:n]], slot[-1] + 1).astype(np.int32)
+    return numbers[inner], slot[inner], indices[first], indptr
 
 
 class InteriorSystem:
@@ -61,19 +142,11 @@ class InteriorSystem:
         perm = nested_dissection(basis.doflocs, interior)
         self.ordered = perm is not None
         self.unknowns = interior[perm] if self.ordered else interior
-        n = self.unknowns.size
-        # the Dirichlet dofs all become one extra unknown n, dropped from the summed matrix:
-        # cheaper than masking out every entry that touches them
-        local = np.full(self.n_dofs, n, dtype=np.int32)
-        local[self.unknowns] = np.arange(n, dtype=np.int32)
-        dofs = local[basis.element_dofs]  # (i, element): unknown of each local dof
-        # the element matrices are symmetric: only their 21 entries i <= j are summed, into
-        # the lower triangle (row >= col), diagonal halved, and the matrix is L + L^T
-        i, j = np.triu_indices(dofs.shape[0])
-        self._pairs = (i, j)
-        self._weights = np.where(i == j, 0.5, 1.0)[:, None]  # halving is exact in binary
-        a, b = dofs[i], dofs[j]
-        self._rows, self._cols = np.maximum(a, b).ravel(), np.minimum(a, b).ravel()
+        local = np.full(self.n_dofs, self.size, dtype=np.int32)  # scipy's index type
+        local[self.unknowns] = np.arange(self.size, dtype=np.int32)
+        self._element_unknowns = local[basis.element_dofs]
+        self._map = None  # summation_map, from the second matrix on
+        self._summed = 0
 
     @property
     def size(self):
@@ -93,15 +166,19 @@ class InteriorSystem:
             Entry [j, i, e] is row i, column j of element e (skfem ``COOData.data`` reshaped).
         """
         n = self.size
-        values = (elemental[self._pairs[1], self._pairs[0]] * self._weights).ravel()
-        lower = csc_matrix((values, (self._rows, self._cols)), shape=(n + 1, n + 1))
-        lower.sum_duplicates()  # canonical: each column's rows sorted, so row n comes last
-        ends = lower.indptr[1:n + 1]
-        dropped = np.concatenate(([0], np.cumsum(lower.indices[ends - 1] == n)))
-        inside = lower.indices[:ends[-1]] < n  # every column holds its diagonal: none is empty
-        lower = csc_matrix((lower.data[:ends[-1]][inside], lower.indices[:ends[-1]][inside],
-                            lower.indptr[:n + 1] - dropped), shape=(n, n))
-        return (lower + lower.T).tocsc()
+        self._summed += 1
+        if self._summed == 1:  # a single matrix: scipy's summation is cheaper than the map
+            summed = csc_matrix((elemental.ravel(), entry_indices(self._element_unknowns)),
+                                shape=(n + 1, n + 1))
+            matrix = drop_last(summed)
+        else:
+            if self._map is None:
+                self._map = summation_map(self._element_unknowns, n)
+            order, slot, indices, indptr = self._map
+            values = np.bincount(slot, weights=elemental.ravel()[order], minlength=indices.size)
+            matrix = csc_matrix((values, indices.copy(), indptr.copy()), shape=(n, n))
+        matrix.eliminate_zeros()  # exact cancellations leave the structure, as in skfem
+        return matrix
 
     def restrict(self, vector):
         """Interior part of a full dof vector, in the system's order."""
