@@ -18,22 +18,107 @@ Parameter studies and the optimised schedule run on an executor (a process pool 
     result = mrcal.run_study(spec, "out/study", mrcal.LocalExecutor(4))  # .rows, .page
 """
 
+import functools
+import inspect
+import os
+
 from mrcal.config import Study
-from mrcal.errors import ConfigError
-from mrcal.stages.calibrate import CalibrateOptions, Calibration, calibrate
-from mrcal.stages.campbell import CampbellResult, campbell
-from mrcal.stages.compare import Comparison, compare
-from mrcal.stages.mesh import MeshOptions, MeshResult, mesh
-from mrcal.stages.run import RunOptions, run
-from mrcal.stages.simulate import RunStopped, RunUpCase, RunUps, SimulateOptions, simulate
-from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResult, StudySpec,
-                           parse_study_file, run_study)
+from mrcal.errors import ArgumentError, ConfigError
+from mrcal.stages import calibrate as _calibrate, campbell as _campbell, compare as _compare
+from mrcal.stages import mesh as _mesh, run as _run, simulate as _simulate
+from mrcal.stages.calibrate import CalibrateOptions, Calibration
+from mrcal.stages.campbell import CampbellResult
+from mrcal.stages.compare import Comparison
+from mrcal.stages.mesh import MeshOptions, MeshResult
+from mrcal.stages.run import RunOptions
+from mrcal.stages.simulate import RunStopped, RunUpCase, RunUps, SimulateOptions
+from mrcal import studies as _studies
+from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResult, StudySpec)
+from mrcal.studies import optimize as _optimize
 from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeOptions,
-                                    ScheduleObjective, default_space, optimize)
+                                    ScheduleObjective, default_space)
+
+# --------------------------------------------------------------------------- argument checks
+# Every public function checks its arguments at entry and raises ArgumentError (a ValueError
+# and a TypeError) naming the argument; the configuration itself is checked by the same
+# validation as the command line (Study.with_values, mrcal.config.schema.validate).
+
+
+def _name(kinds):
+    return " or ".join("None" if k is type(None) else k.__name__ for k in kinds)
+
+
+def _kind(*kinds, hint=""):
+    """A check that the argument is an instance of one of ``kinds``."""
+    def check(name, value):
+        if not isinstance(value, kinds):
+            raise ArgumentError(f"{name}: expected {_name(kinds)}{hint}, got "
+                                f"{type(value).__name__} {_short(value)}")
+        return value
+    return check
+
+
+def _short(value, limit=60):
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _folder(name, value):
+    """A folder argument: a non-empty str or path-like."""
+    if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
+        raise ArgumentError(f"{name}: expected the path of a folder (str or pathlib.Path), "
+                            f"got {_short(value)}")
+    return value
+
+
+def _law(name, value):
+    """An induction law, or a Calibration (its ``.law``), or None."""
+    from dynamics import InductionLaw
+
+    if isinstance(value, Calibration):
+        return value.law
+    return _kind(InductionLaw, type(None), hint=" (e.g. mrcal.calibrate(study).law)")(name,
+                                                                                      value)
+
+
+_STUDY = _kind(Study, hint=" (e.g. mrcal.Study.default() or mrcal.Study.from_toml(path))")
+
+
+def _checked(function, **checks):
+    """``function`` with its arguments checked by ``checks`` (argument name -> check)."""
+    signature = inspect.signature(function)
+
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        try:
+            bound = signature.bind(*args, **kwargs)
+        except TypeError as error:
+            raise ArgumentError(f"{function.__name__}: {error}") from None
+        bound.apply_defaults()
+        for name, check in checks.items():
+            bound.arguments[name] = check(name, bound.arguments[name])
+        return function(*bound.args, **bound.kwargs)
+
+    return wrapper
+
+
+calibrate = _checked(_calibrate.calibrate, study=_STUDY, options=_kind(CalibrateOptions))
+campbell = _checked(_campbell.campbell, study=_STUDY)
+compare = _checked(_compare.compare, calibration=_kind(
+    Calibration, dict, str, os.PathLike, hint=" (a Calibration, its record or its file)"))
+mesh = _checked(_mesh.mesh, study=_STUDY, options=_kind(MeshOptions))
+simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
+                    options=_kind(SimulateOptions))
+run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
+parse_study_file = _checked(_studies.parse_study_file, path=_kind(str, os.PathLike))
+run_study = _checked(_studies.run_study, spec=_kind(StudySpec), out=_folder,
+                     executor=_kind(LocalExecutor, DaskExecutor), options=_kind(StudyOptions))
+optimize = _checked(_optimize.optimize, executor=_kind(LocalExecutor, DaskExecutor),
+                    options=_kind(OptimizeOptions))
 
 __all__ = ["CalibrateOptions", "Calibration", "CampbellResult", "Comparison", "ConfigError",
            "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions", "MeshResult",
            "OptimizationResult", "OptimizeOptions", "RunOptions", "RunStopped", "RunUpCase",
-           "RunUps", "ScheduleObjective", "SimulateOptions", "Study", "StudyOptions",
+           "RunUps", "ScheduleObjective", "SimulateOptions", "Study", "ArgumentError", "StudyOptions",
            "StudyResult", "StudySpec", "calibrate", "campbell", "compare", "default_space",
            "mesh", "optimize", "parse_study_file", "run", "run_study", "simulate"]

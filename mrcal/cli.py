@@ -43,6 +43,11 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
+def _folder_argument(text):
+    """``--out`` as given (``Path("")`` would silently be the current folder)."""
+    return Path(text) if text else ""
+
+
 def _common_options(config=True):
     parent = _Parser(add_help=False)
     group = parent.add_argument_group("study and output")
@@ -52,7 +57,7 @@ def _common_options(config=True):
     group.add_argument("--set", metavar="SECTION.KEY=VALUE", action="append", default=[],
                        help="override one key, with its unit in the key name, e.g. "
                             "--set geometry.clearance_mm=2.0 (repeatable, applied last)")
-    group.add_argument("--out", metavar="DIR", type=Path,
+    group.add_argument("--out", metavar="DIR", type=_folder_argument,
                        help="output folder (default: results/<subcommand>); made if missing")
     group.add_argument("-q", "--quiet", action="store_true",
                        help="no progress bars, warnings and errors only")
@@ -131,10 +136,15 @@ def _config_action(study, args):
 
 def _output_folder(args):
     from mrcal.errors import ConfigError
+    from mrcal.io.folder import check_targets
 
-    out = args.out or Path("results") / args.command
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out}: exists and is not a folder")
+    out = Path("results") / args.command if args.out is None else args.out
+    if not str(out):
+        raise ConfigError("--out: empty; give the path of a folder (. for this one)")
+    try:
+        check_targets(out)
+    except ConfigError as error:
+        raise ConfigError(f"--out {error}") from None
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:

@@ -6,3 +6,9 @@ class ConfigError(ValueError):
 
     The message is one line and starts with the offending key, ``section.key_unit: problem``.
     """
+
+
+class ArgumentError(ConfigError, TypeError):
+    """A library function called with an argument of the wrong kind (a ``str`` where a
+    :class:`mrcal.Study` belongs, the options of another stage): both a ValueError and a
+    TypeError, and its one-line message starts with the argument's name."""

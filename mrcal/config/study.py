@@ -14,8 +14,10 @@ import stat
 import tomllib
 from pathlib import Path
 
+from collections.abc import Mapping
+
 from mrcal.config import units
-from mrcal.errors import ConfigError
+from mrcal.errors import ArgumentError, ConfigError
 
 SOURCES = ("paper", "assumed", "choice")
 CHECKS = (None, "positive", "nonnegative")
@@ -159,18 +161,41 @@ def _to_si(where, value, param, token):
                               f"got {value!r}")
         for item in value:
             _check_number(where, item, param)
-        return _finite(where, units.to_si(value, token) if token else
-                       tuple(float(v) for v in value))
+        return _sane(where, units.to_si(value, token) if token else
+                     tuple(float(v) for v in value), token)
     _check_number(where, value, param)
-    return _finite(where, units.to_si(value, token) if token else float(value))
+    return _sane(where, units.to_si(value, token) if token else float(value), token)
 
 
-def _finite(where, si):
-    """A converted value must stay finite (1e308 Hz is inf rad/s)."""
+def _sane(where, si, token):
+    """A converted value must stay finite (1e308 Hz is inf rad/s) and within the sanity bound
+    of its dimension (:data:`mrcal.config.units.SANE_MAGNITUDE`)."""
     values = si if isinstance(si, (list, tuple)) else (si,)
     if not all(math.isfinite(v) for v in values):
         raise ConfigError(f"{where}: too large: not finite once converted to SI")
+    if token is not None:
+        limit = units.SANE_MAGNITUDE[units.dimension(token)]
+        worst = max((abs(v) for v in values), default=0.0)
+        if worst > limit:
+            raise ConfigError(f"{where}: {units.from_si(worst, token):g} is beyond any damper "
+                              f"rig (the sanity bound is {units.sane_limit(token):g} "
+                              f"{units.symbol(token)})")
     return si
+
+
+def plain_value(value):
+    """A value from Python code as TOML would give it: numpy scalars as Python numbers, numpy
+    arrays and tuples as lists (so ``np.int64(3)`` is accepted like ``np.float64(3.0)``)."""
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (np.ndarray, tuple)):
+        return [plain_value(v) for v in (value.tolist() if isinstance(value, np.ndarray)
+                                         else value)]
+    if isinstance(value, list):
+        return [plain_value(v) for v in value]
+    return value
 
 
 # --------------------------------------------------------------------------- the study
@@ -237,13 +262,23 @@ class Study:
         >>> Study.default().with_values({"rotor.mass_kg": 25}).si("rotor")["mass"]
         25.0
         """
+        from mrcal.config.schema import validate
+
+        if not isinstance(values, Mapping):
+            raise ArgumentError(f"values: expected a dict such as {{'rotor.mass_kg': 25}}, got "
+                                f"{type(values).__name__} {_short(values)}")
         table = {}
         for dotted, value in values.items():
-            section, dot, key = str(dotted).partition(".")
+            if not isinstance(dotted, str):
+                raise ArgumentError(f"values: a key must be text such as 'rotor.mass_kg', got "
+                                    f"{type(dotted).__name__} {_short(dotted)}")
+            section, dot, key = dotted.partition(".")
             if not dot or not section or not key:
                 raise ConfigError(f"{dotted}: expected a key of the form section.key_unit")
-            table.setdefault(section, {})[key] = value
-        return self.updated(table, origin="with_values")
+            table.setdefault(section, {})[key] = plain_value(value)
+        study = self.updated(table, origin="with_values")
+        validate(study)  # the cross-key checks of the command line: one shared validation
+        return study
 
     def updated(self, table, origin="input"):
         """A new study with the nested ``table`` (user keys with units) applied on top."""
@@ -361,6 +396,11 @@ def _default_schema():
     from mrcal.config.schema import load_schema
 
     return load_schema()
+
+
+def _short(value, limit=60):
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _plain(value):

@@ -54,6 +54,26 @@ UNITS = {
 }
 
 
+# Largest magnitude, in SI, that a configuration value of each dimension may take. These are
+# sanity bounds, not physics: each lies orders of magnitude beyond any squeeze-film damper rig
+# (a 100 m rotor, 10^5 rad/s = 955 000 rpm, a 1000 t mass), so a valid study never meets them,
+# while a typo or a hostile 1e308 is refused before it reaches a mesh, a Campbell diagram or
+# an integrator (where it would become an overflow, an allocation or an internal error).
+SANE_MAGNITUDE = {
+    "length": 100.0, "current": 1e4, "induction": 100.0, "pressure": 1e10, "viscosity": 1e6,
+    "mass": 1e6, "inertia": 1e6, "force": 1e9, "stiffness": 1e13, "damping": 1e10,
+    "angular_speed": 1e5, "angular_acceleration": 1e9, "time": 1e6,
+    "reluctance_offset": 1e9, "reluctance_slope": 1e13, "yield_coefficient": 1e10,
+    "field_strength": 1e9, "current_density": 1e12, "angle": 1e3, "acceleration": 1e5,
+    "imbalance": 1e3,
+}
+
+
+def sane_limit(token):
+    """The largest magnitude a value in the unit ``token`` may take, in that unit."""
+    return SANE_MAGNITUDE[dimension(token)] / UNITS[token][1]
+
+
 def dimension(token):
     """Physical dimension of a unit token, e.g. ``"length"`` for ``"mm"``."""
     return UNITS[token][0]

@@ -12,6 +12,8 @@ import hashlib
 import json
 import os
 import shutil
+import socket
+import time
 from pathlib import Path
 
 from mrcal.errors import ConfigError
@@ -101,22 +103,53 @@ def remove_previous(folder, nested=True):
     (folder / MANIFEST).unlink(missing_ok=True)
 
 
+def checked_folder(folder, what="folder"):
+    """``folder`` as a Path, refused when empty (``Path("")`` would be the current folder)."""
+    if not isinstance(folder, (str, os.PathLike)) or not os.fspath(folder):
+        raise ConfigError(f"{what}: expected the path of a folder, got {folder!r}")
+    return Path(folder)
+
+
+def check_targets(folder, folders=()):
+    """Refuse before the first write: ``folder`` (or a parent) that is not a folder, and any
+    of the sub-folder names ``folders`` that exists as something else."""
+    folder = Path(folder)
+    for path in (folder, *folder.parents):
+        if path.exists():
+            if not path.is_dir():
+                raise ConfigError(f"{folder}: {path} exists and is not a folder")
+            break
+    for name in folders:
+        if (folder / name).exists() and not (folder / name).is_dir():
+            raise ConfigError(f"{folder}: {folder / name} exists and is not a folder; remove "
+                              "it or choose another output folder")
+
+
 @contextlib.contextmanager
-def result_folder(folder, nested=True):
+def result_folder(folder, nested=True, folders=()):
     """Save into ``folder`` as one run: the previous run's files go first, and a manifest of
     the new ones is written last (a folder without a manifest is an unfinished save).
 
     ``nested=False`` keeps the nested saves of the previous run (``mrcal run`` decides itself
-    which stage folders it reuses)."""
+    which stage folders it reuses); ``folders`` names the sub-folders the save makes, checked
+    before anything is written. A save that fails (an output name taken by a folder, a full
+    disk) removes what it wrote before the error is raised; an interrupted one keeps its whole
+    files, for --resume."""
     from mrcal.io.output import write_json
 
-    folder = Path(folder)
+    folder = checked_folder(folder)
+    check_targets(folder, folders)
     folder.mkdir(parents=True, exist_ok=True)
     remove_previous(folder, nested)
     manifest = Manifest(folder)
     _recorders.append(manifest)
     try:
         yield folder
+    except Exception:
+        for path in manifest.files.values():
+            if path.is_file() and not path.is_symlink():
+                path.unlink()
+        raise
     finally:
         _recorders.remove(manifest)
     write_json(folder / MANIFEST, {"files": manifest.as_dict()})
@@ -127,42 +160,149 @@ def clear_folder(folder):
     shutil.rmtree(folder, ignore_errors=True)
 
 
+# ----------------------------------------------------------------------------- locks
+# A command locks the whole tree it writes: its folder holds a lock file naming its owner by
+# pid, the process's start time (clock ticks since boot, /proc/<pid>/stat), the boot and the
+# host, so a pid reused by another program (pid 1 after a reboot in a container) is a stale
+# lock. A lock anywhere above or below the folder of a live owner keeps a second command out:
+# ``run --out X`` and ``simulate --out X/simulate`` cannot both write. Two commands started at
+# the same moment both create their locks, then both look around: the older lock (by its
+# creation time, then host and pid) wins, and the younger command refuses.
+
+
+def _process_start(pid):
+    """The start time of process ``pid`` in clock ticks since boot, or None (no /proc)."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    try:  # the command name (field 2) may hold spaces and parentheses: split after the last
+        return int(text.rsplit(")", 1)[1].split()[19])
+    except (IndexError, ValueError):
+        return None
+
+
+def _boot_id():
+    try:
+        return Path("/proc/sys/kernel/random/boot_id").read_text().strip()
+    except OSError:
+        return None
+
+
+def _me():
+    return {"pid": os.getpid(), "start": _process_start(os.getpid()), "boot": _boot_id(),
+            "host": socket.gethostname(), "since_ns": time.time_ns()}
+
+
 def _alive(pid):
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:
-        return True
+    except (PermissionError, OverflowError, ValueError):
+        return isinstance(pid, int) and pid > 0
     return True
+
+
+def _owner(path):
+    """The owner recorded in the lock file ``path`` (a dict), or None when unreadable. A lock
+    of an older mrcal holds only a pid."""
+    try:
+        text = path.read_text()
+    except OSError:
+        return None
+    try:
+        owner = json.loads(text)
+    except ValueError:
+        try:
+            return {"pid": int(text.split()[0])}
+        except (ValueError, IndexError):
+            return None
+    return owner if isinstance(owner, dict) and isinstance(owner.get("pid"), int) else None
+
+
+def _is_mrcal(pid):
+    try:
+        command = Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return True  # cannot tell: assume it is
+    return b"mrcal" in command
+
+
+def _live(owner):
+    """True when the lock's owner is a running mrcal process (another host's: assumed so)."""
+    if owner is None:
+        return False
+    me = _me()
+    if owner.get("host", me["host"]) != me["host"]:
+        return True  # cannot look at another machine's processes
+    if owner.get("boot") and me["boot"] and owner["boot"] != me["boot"]:
+        return False  # written before the last reboot
+    pid = owner["pid"]
+    if pid == me["pid"] or not _alive(pid):
+        return pid == me["pid"]
+    if owner.get("start") is not None and _process_start(pid) is not None:
+        return owner["start"] == _process_start(pid)
+    return _is_mrcal(pid)  # an old lock with a pid only: some other program has it now
+
+
+def _older(owner, mine):
+    key = lambda o: (o.get("since_ns", 0), str(o.get("host", "")), o.get("pid", 0))  # noqa
+    return key(owner) < key(mine)
+
+
+def _describe(owner, path):
+    where = f" on {owner['host']}" if owner.get("host") not in (None, socket.gethostname()) \
+        else ""
+    return f"pid {owner['pid']}{where}, lock {path}"
+
+
+def _take(path, me):
+    """Create the lock file ``path`` for ``me``; a stale one is taken over."""
+    for _ in range(3):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            owner = _owner(path)
+            if _live(owner) and owner["pid"] != me["pid"]:
+                return owner
+            path.unlink(missing_ok=True)  # stale: its owner is gone
+            continue
+        with os.fdopen(fd, "w") as handle:
+            handle.write(json.dumps(me) + "\n")
+        return None
+    raise ConfigError(f"--out {path.parent}: cannot take the lock {path}")
+
+
+def _other_locks(folder, own):
+    """Lock files of the tree of ``folder``: in its parents, and anywhere below it."""
+    for parent in folder.parents:
+        if (parent / LOCK).is_file():
+            yield parent / LOCK
+    for root, dirs, files in os.walk(folder):
+        if LOCK in files and Path(root, LOCK) != own:
+            yield Path(root, LOCK)
 
 
 @contextlib.contextmanager
 def locked(folder):
-    """Hold the lock of ``folder`` for one run; a live owner is an input error naming its pid."""
-    path = Path(folder) / LOCK
-    for _ in range(2):
-        try:
-            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            break
-        except FileExistsError:
-            owner = _owner(path)
-            if owner is not None and owner != os.getpid() and _alive(owner):
-                raise ConfigError(f"--out {folder}: in use by another mrcal run (pid {owner}, "
-                                  f"lock {path}); wait for it or choose another --out") from None
-            path.unlink(missing_ok=True)  # stale: its owner is gone
-    else:
-        raise ConfigError(f"--out {folder}: cannot take the lock {path}")
-    with os.fdopen(fd, "w") as handle:
-        handle.write(f"{os.getpid()}\n")
+    """Hold the lock of the tree ``folder`` for one run; a live owner of a lock in the folder,
+    a parent or a child is an input error naming its pid."""
+    folder = Path(folder).absolute()
+    path = folder / LOCK
+    me = _me()
+    owner, where = _take(path, me), path
+    if owner is None:
+        for other in _other_locks(folder, path):
+            theirs = _owner(other)
+            if _live(theirs) and theirs["pid"] != me["pid"] and _older(theirs, me):
+                owner, where = theirs, other
+                path.unlink(missing_ok=True)
+                break
+    if owner is not None:
+        raise ConfigError(f"--out {folder}: in use by another mrcal run "
+                          f"({_describe(owner, where)}); wait for it or choose another --out")
     try:
         yield
     finally:
-        path.unlink(missing_ok=True)
-
-
-def _owner(path):
-    try:
-        return int(path.read_text().split()[0])
-    except (OSError, ValueError, IndexError):
-        return None
+        (folder / LOCK).unlink(missing_ok=True)

@@ -165,7 +165,7 @@ def run(study, out, options=RunOptions(), argv=("run",)):
     finishes, so that ``resume`` can reuse it. Returns the content of run.json, with
     ``exit_status`` and ``error`` when a stage failed.
     """
-    with result_folder(out, nested=False) as out:
+    with result_folder(out, nested=False, folders=[s.name for s in STAGES]) as out:
         write_run_info(out, study, argv)
         records = run_stages(study, out, options)
         report, report_error = run_report(study, out, records, options)

@@ -240,7 +240,7 @@ SECTIONS = {
         "axial_inertia": _from(_R, "axial_inertia", "kg_m2", "positive"),
         "eccentricity": _from(_R, "eccentricity", "um", "nonnegative"),
         "support_positions": _from(_R, "support_positions", "mm"),
-        "cage_stiffness": _from(_R, "cage_stiffness", "N_per_m", "nonnegative"),
+        "cage_stiffness": _from(_R, "cage_stiffness", "N_per_m", "positive"),
         "bearing_stiffness": _from(_R, "bearing_stiffness", "N_per_m", "positive"),
     },
     "speed": {
