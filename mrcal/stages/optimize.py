@@ -19,6 +19,9 @@ from mrcal.stages import COMMANDS
 log = logging.getLogger("mrcal")
 
 HELP = COMMANDS["optimize"].help
+# run-ups an optimisation may cost unless --max-evaluations says more (as a study's max_points:
+# --popsize 100000 is refused with its cost estimate instead of running for weeks)
+DEFAULT_MAX_EVALUATIONS = 2000
 
 
 def add_arguments(parser):
@@ -40,6 +43,10 @@ def add_arguments(parser):
     parser.add_argument("--maxiter", metavar="N", type=int, default=8,
                         help="most generations after the first (default 8)")
     parser.add_argument("--seed", metavar="N", type=int, default=0, help="optimiser seed")
+    parser.add_argument("--max-evaluations", metavar="N", type=int,
+                        default=DEFAULT_MAX_EVALUATIONS,
+                        help="the most run-ups the optimisation may cost (popsize x variables "
+                             f"x (maxiter + 1); default {DEFAULT_MAX_EVALUATIONS})")
     add_executor_arguments(parser)
 
 
@@ -53,6 +60,7 @@ class OptimizeCommand:
     options: object
     executor: object
     argv: tuple
+    max_evaluations: int = DEFAULT_MAX_EVALUATIONS
 
 
 def _bounds(texts):
@@ -83,17 +91,39 @@ def options_from(args):
         bool(args.quick), calibration_source(args.calibration, "--calibration"),
         args.force_cap_N, _bounds(args.bound), bool(args.ramp),
         OptimizeOptions(popsize=args.popsize, maxiter=args.maxiter, seed=args.seed),
-        executor_from(args.executor, args.workers, args.scheduler), tuple(args.argv))
+        executor_from(args.executor, args.workers, args.scheduler), tuple(args.argv),
+        _positive(args.max_evaluations, "--max-evaluations"))
+
+
+def _positive(value, option):
+    if value < 1:
+        raise ConfigError(f"{option}: expected a positive integer, got {value}")
+    return value
 
 
 def check(study, command):
     """The bounds, and the schedule of the study at both corners of them."""
     from mrcal.studies.optimize import default_space
 
+    from mrcal.studies.spec import WALL_PER_SIMULATED_S
+
     space = default_space(study, command.ramp, command.bounds)
     if command.force_cap_N is None and space.x_of(space.fixed) is None:
-        raise ConfigError("--force-cap-N: needed, because the configuration's own controlled "
-                          "schedule is not of the window form or lies outside the bounds")
+        outside = [f"{n} = {getattr(space.fixed, n):g}" for n, (lo, hi) in space.bounds.items()
+                   if not lo <= getattr(space.fixed, n) <= hi]
+        option = "--bound" if outside and command.bounds else "--force-cap-N"
+        raise ConfigError(f"{option}: the configuration's own controlled schedule "
+                          + (f"({', '.join(outside)}) lies outside the bounds" if outside else
+                             "is not of the window form")
+                          + "; give --force-cap-N F, or bounds that include it")
+    count = command.options.evaluations(len(space.names))
+    if count > command.max_evaluations:
+        scale = 0.25 if command.quick else 1.0
+        hours = count * study.si("speed")["end_time"] * scale * WALL_PER_SIMULATED_S / 3600
+        raise ConfigError(f"--popsize {command.options.popsize} --maxiter "
+                          f"{command.options.maxiter}: up to {count} run-ups (about {hours:.3g} "
+                          f"core-hours), above the limit --max-evaluations = "
+                          f"{command.max_evaluations}; raise it if you mean it")
 
 
 def _law(study, command):

@@ -174,8 +174,32 @@ def default_space(study, ramp=False, overrides=None):
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise ConfigError(f"--bound {name}: expected LOW:HIGH with LOW < HIGH, got "
                               f"{lo:g}:{hi:g}")
+        _check_bound(study, name, lo, hi)
         bounds[name] = (lo, hi)
     return ScheduleSpace(bounds, fixed)
+
+
+def bound_limits(study):
+    """What each variable may span in ``study``: the currents within [0, geometry.max_current],
+    the window's speeds within the speed profile's own range, the ramp widths positive and
+    within that range's width. ``{variable: (low, high, what)}``."""
+    from mrcal.config.schema.dynamics import run_speed_range
+
+    top = study.si("geometry")["max_current"]
+    slow, fast = run_speed_range(study)
+    speeds = (slow, fast, f"the speed range of the run-up ({slow:g} to {fast:g} rad/s, [speed])")
+    current = (0.0, top, f"0 to {study.key('geometry', 'max_current')} = {top:g} A")
+    width = (0.0, fast - slow, f"0 to the width of the speed range ({fast - slow:g} rad/s)")
+    return {"start_rad_per_s": speeds, "end_rad_per_s": speeds, "high_A": current,
+            "low_A": current, "rise_rad_per_s": width, "fall_rad_per_s": width}
+
+
+def _check_bound(study, name, lo, hi):
+    low, high, what = bound_limits(study)[name]
+    slack = 1e-9 * max(abs(low), abs(high), 1.0)  # a bound written from a rounded value
+    if lo < low - slack or hi > high + slack or (name.startswith(("rise", "fall")) and lo <= 0):
+        raise ConfigError(f"--bound {name}={lo:g}:{hi:g}: outside what the configuration "
+                          f"allows: {what}")
 
 
 # --------------------------------------------------------------------------- the objective
@@ -290,8 +314,18 @@ class OptimizeOptions:
     def __post_init__(self):
         for name in ("popsize", "maxiter"):
             value = getattr(self, name)
-            if not isinstance(value, int) or value < 1:
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
                 raise ConfigError(f"--{name}: expected a positive integer, got {value!r}")
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
+            raise ConfigError(f"--seed: expected a non-negative integer, got {self.seed!r}")
+        if not (isinstance(self.tol, (int, float)) and math.isfinite(self.tol)
+                and self.tol > 0):
+            raise ConfigError(f"tol: expected a positive number, got {self.tol!r}")
+
+    def evaluations(self, variables):
+        """The most run-ups of an optimisation over ``variables`` decision variables: scipy's
+        population (popsize x variables) in the first generation and in each of ``maxiter``."""
+        return self.popsize * variables * (self.maxiter + 1)
 
 
 class RecordingMap:

@@ -77,23 +77,33 @@ def calibration_source(text, where, folder=Path(".")):
         return FemCalibration()
     if text == "config":
         return ConfiguredLaw()
+    from mrcal.calibration.record import OPTION, load_calibration
+
     path = Path(text) if Path(text).is_absolute() else folder / text
-    if not path.is_file():
-        raise ConfigError(f"{where}: calibration file not found: {path}")
+    try:
+        load_calibration(path)  # read and checked whole before the first file is written
+    except ConfigError as error:
+        message = str(error)
+        message = message[len(OPTION) + 2:] if message.startswith(OPTION + ": ") else message
+        raise ConfigError(f"{where}: {message}") from None
     return CalibrationFile(path)
 
 
 # --------------------------------------------------------------------------- designs
 
 
-def _range_values(key, spec, where):
-    """A grid axis from ``{start, stop, num}`` (both ends included)."""
+def _range_values(key, spec, where, limit=DEFAULT_MAX_POINTS):
+    """A grid axis from ``{start, stop, num}`` (both ends included); ``num`` above ``limit``
+    (the study's max_points) is refused before any list is built."""
     if set(spec) != {"start", "stop", "num"}:
         raise ConfigError(f"{where}: a grid range is {{start = a, stop = b, num = n}}, got "
                           f"keys {', '.join(sorted(spec))}")
     num = spec["num"]
     if not isinstance(num, int) or isinstance(num, bool) or num < 1:
         raise ConfigError(f"{where}: num must be a positive integer, got {num!r}")
+    if num > limit:
+        raise ConfigError(f"{where}: num = {num} is above [study] max_points = {limit}; raise "
+                          "it (or --max-points N) if you mean it")
     start, stop = (_number(spec[k], f"{where}.{k}") for k in ("start", "stop"))
     return [_tidy(v) for v in np.linspace(start, stop, num)]
 
@@ -121,12 +131,12 @@ class Grid:
     axes: dict
 
     @classmethod
-    def from_table(cls, vary, where):
+    def from_table(cls, vary, where, limit=DEFAULT_MAX_POINTS):
         axes = {}
         for key, spec in vary.items():
             at = f"{where} [vary] {key}"
             if isinstance(spec, dict):
-                axes[key] = _range_values(key, spec, at)
+                axes[key] = _range_values(key, spec, at, limit)
             elif isinstance(spec, list) and spec:
                 axes[key] = list(spec)
             else:
@@ -396,7 +406,7 @@ def parse_study_file(path, overrides=(), quick=False, max_points=None):
             raise ConfigError(f"{where} [sample]: expected a table")
         design = _sample_from(data["sample"], vary, base, where)
     else:
-        design = Grid.from_table(vary, where)
+        design = Grid.from_table(vary, where, limit)
     for key in vary:
         if key.partition(".")[0] in ("study", "limits"):
             raise ConfigError(f"{where} [vary] {key}: cannot be varied")
