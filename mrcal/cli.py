@@ -111,9 +111,28 @@ def _configure_logging(args):
 
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     logging.basicConfig(level=level, format="mrcal: %(message)s", stream=sys.stderr, force=True)
+    for handler in logging.getLogger().handlers:
+        handler.addFilter(_once())
     # scikit-fem logs every assembly at INFO: noise for a user unless debugging
     logging.getLogger("skfem").setLevel(logging.DEBUG if args.verbose else logging.WARNING)
     progress.set_enabled(not args.quiet and sys.stdout.isatty())
+
+
+def _once():
+    """A logging filter that lets each warning through once (a check run for every point of a
+    study would repeat it for each)."""
+    seen = set()
+
+    def first_time(record):
+        if record.levelno < logging.WARNING:
+            return True
+        message = record.getMessage()
+        if message in seen:
+            return False
+        seen.add(message)
+        return True
+
+    return first_time
 
 
 def _config_action(study, args):

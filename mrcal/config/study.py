@@ -9,6 +9,7 @@ import dataclasses
 import difflib
 import hashlib
 import json
+import logging
 import math
 import stat
 import tomllib
@@ -208,9 +209,10 @@ class Study:
     :meth:`build`, which maps their validation errors back onto configuration keys.
     """
 
-    def __init__(self, values, schema):
+    def __init__(self, values, schema, given=None):
         self._values = values
         self.schema = schema
+        self._given = dict(given or {})  # (section, name) -> (user key, origin) of each layer
 
     # -- construction
 
@@ -283,6 +285,7 @@ class Study:
     def updated(self, table, origin="input"):
         """A new study with the nested ``table`` (user keys with units) applied on top."""
         values = {section: dict(v) for section, v in self._values.items()}
+        given = dict(self._given)
         for section, entries in table.items():
             if section not in self.schema:
                 hint = difflib.get_close_matches(section, list(self.schema), n=1)
@@ -300,7 +303,9 @@ class Study:
                 seen[name] = key
                 param = self.schema[section][name]
                 values[section][name] = _to_si(f"{section}.{key}", value, param, token)
-        return Study(values, self.schema)
+                _warn_other_unit(given, section, name, key, origin)
+                given[section, name] = (key, origin)
+        return Study(values, self.schema, given)
 
     # -- access
 
@@ -396,6 +401,18 @@ def _default_schema():
     from mrcal.config.schema import load_schema
 
     return load_schema()
+
+
+def _warn_other_unit(given, section, name, key, origin):
+    """One line when a later layer gives a quantity in another unit than an earlier one (a
+    file's clearance_mm and --set clearance_um): the later value wins, as always, but a user
+    who meant to edit the first may not know the second exists."""
+    earlier = given.get((section, name))
+    if earlier is not None and earlier[0] != key:
+        logging.getLogger("mrcal").warning(
+            "%s.%s given twice in different units: %s.%s in %s, then %s.%s in %s; the "
+            "last one is used", section, name, section, earlier[0], earlier[1], section, key,
+            origin)
 
 
 def _short(value, limit=60):

@@ -25,6 +25,7 @@ from dynamics.rotor.stick import integration
 from dynamics.rotor.runup import RunUp
 from mrcal.calibration.record import load_law
 from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_cases, build_law
+from mrcal.errors import ConfigError
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
@@ -341,8 +342,18 @@ def options_from(args):
 def check(study, command):
     """Every input error of ``simulate`` (the calibration file, and the run-up built with its
     law) before anything is written."""
+    from mrcal.calibration.record import load_calibration, warn_outside_film_range
+
     if command.calibration is not None:
+        record = load_calibration(command.calibration)
         build_cases(study, load_law(command.calibration), command.options.quick)
+        warn_outside_film_range(record, study.si("damper")["clearance"],
+                                study.key("damper", "clearance"))
+    elif study.si("materials")["model"] != "linear":
+        raise ConfigError("--calibration: missing; materials.model = nonlinear asks for the "
+                          "tabulated law of a nonlinear calibration, and without a file "
+                          "simulate would run the linear law of damper.X1, X2: give "
+                          "--calibration FILE (from mrcal calibrate), or use mrcal run")
 
 
 def execute(study, out, command):

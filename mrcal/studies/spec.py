@@ -316,13 +316,10 @@ class StudySpec:
         ConfigError
             Naming the point, its values and the key at fault.
         """
-        from mrcal.config.schema import validate
-
         resolved = []
         for point, values in self.points():
             try:
-                study = self.base.with_values(values)
-                validate(study)
+                study = self.base.with_values(values)  # validated as the command line does
             except ConfigError as error:
                 shown = ", ".join(f"{k} = {v!r}" for k, v in values.items())
                 raise ConfigError(f"{error} (study {self.source}, point {point}: {shown})") \

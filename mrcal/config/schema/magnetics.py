@@ -13,6 +13,8 @@ reconstruction was chosen as follows (see docs/theory.md §6):
     round value nearest the paper's X1, and is reported as such: X1 is not a prediction.
 """
 
+import logging
+
 from geometry.section import DEFAULT_SECTION
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
@@ -217,7 +219,24 @@ def validate(study):
     """Build every magnetic dataclass so that all cross-field checks run before computing."""
     section_of(study)
     materials_of(study)
+    _warn_unused_curves(study)
     spacing_of(study)
     spacing_of(study, quick=True)
     sweep_of(study)
     sweep_of(study, quick=True)
+
+
+NONLINEAR_ONLY = ("steel_curve", "fluid_curve", "steel_table_H", "steel_table_B",
+                  "fluid_table_H", "fluid_table_B")
+
+
+def _warn_unused_curves(study):
+    """A B-H curve set while the linear model ignores it: one line saying so."""
+    if study.si("materials")["model"] != "linear":
+        return
+    changed = [study.key("materials", n) for n in NONLINEAR_ONLY
+               if not study.is_default("materials", n)]
+    if changed:
+        logging.getLogger("mrcal").warning(
+            "%s set, but materials.model = linear ignores the B-H curves (constant mu_r); set "
+            "materials.model = nonlinear to use them", ", ".join(changed))
