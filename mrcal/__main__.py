@@ -3,11 +3,15 @@
 import os
 import sys
 
+from mrcal.io import interrupts
+
+interrupts.install()  # first: SIGINT and SIGTERM during the imports below end cleanly too
 try:
     from mrcal.cli import EXIT_INTERRUPTED, main
-except KeyboardInterrupt:  # Ctrl-C while the interpreter was still loading the command line
+except KeyboardInterrupt as stop:  # a signal while the interpreter loads the command line
     sys.stderr.write("mrcal: interrupted; nothing was written\n")
-    sys.exit(130)
+    sys.stderr.flush()
+    os._exit(getattr(stop, "status", 130))
 
 status = main()
 if status in EXIT_INTERRUPTED:

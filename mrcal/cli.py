@@ -11,11 +11,11 @@ key or option), 130 / 143 interrupted by SIGINT / SIGTERM (files written so far 
 import argparse
 import importlib
 import logging
-import signal
 import sys
 from pathlib import Path
 
 from mrcal import __version__
+from mrcal.io import interrupts
 
 log = logging.getLogger("mrcal")
 
@@ -34,8 +34,7 @@ class UsageError(Exception):
     """A malformed command line (argparse's error), reported on one line."""
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised like Ctrl-C so that every atomic write cleans up after itself."""
+from mrcal.io.interrupts import Terminated  # noqa: E402  (SIGTERM, raised like Ctrl-C)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -233,19 +232,17 @@ def _interrupted_import(error):
         isinstance(e, KeyboardInterrupt) for e in (error.__cause__, error.__context__))
 
 
-def _terminate(signum, frame):
-    raise Terminated()
-
-
 def main(argv=None) -> int:
     """Run the command line; returns the exit status (0 ok, 1 run failed, 2 bad input)."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    previous = interrupts.install()
     try:
         command = _command_of(argv)
         args = build_parser(command if command in SUBCOMMANDS else "").parse_args(argv)
         _configure_logging(args)
-        return _run(args, argv)
+        status = _run(args, argv)
+        interrupts.check()  # a signal that some library swallowed is not lost
+        return status
     except SystemExit as stop:  # --help and --version
         return int(stop.code or 0)
     except UsageError as error:
@@ -255,9 +252,9 @@ def main(argv=None) -> int:
         print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
         return 143 if isinstance(stop, Terminated) else 130
     except Exception as error:
-        if _interrupted_import(error):
+        if _interrupted_import(error) or interrupts.received():
             print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
-            return 130
+            return interrupts.received() or 130
         status, line = _report(error)
         print(_one_line(line), file=sys.stderr)
         if getattr(error, "partial", None) is None and status == EXIT_FAILED and \
@@ -266,4 +263,4 @@ def main(argv=None) -> int:
             traceback.print_exc()
         return status
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        interrupts.restore(previous)

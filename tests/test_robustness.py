@@ -329,7 +329,180 @@ SIZES = [
             "--set", "mesh.film_layers=1000000", words=("film_layers", *SIZE_WORDS), timeout=20),
 ]
 
-REFUSED = USAGE + CONFIG_VALUES + CONFIG_FILES + CALIBRATION_FILES + PLACES + RUN_STAGE_INPUTS + SIZES
+# ---------------------------------------------------------------- issue 22: the newer surfaces
+
+def _table_law(**changes_):
+    """A valid calibration.json with a tabulated law (the linear circuit B = I / (X1 + X2 h)
+    on 5 films x 3 currents), then ``changes_`` applied: ``name=value`` replaces a top-level
+    entry, ``table_<entry>=value`` an entry of the table."""
+    films = [0.25e-3 + k * 1.125e-3 for k in range(5)]
+    currents = [0.5, 1.0, 2.0]
+    table = {"film_thickness_m": films, "current_A": currents,
+             "B_T": [[i / (0.33 + 677.0 * h) for h in films] for i in currents],
+             "B_per_A_at_zero_current_T_per_A": [1.0 / (0.33 + 677.0 * h) for h in films]}
+    record = {**GOOD_CAL, "tabulated_law": table,
+              "sweep": {"film_thickness_range_m": [films[0], films[-1]]}}
+    for name, value in changes_.items():
+        if name.startswith("table_"):
+            table[name[len("table_"):]] = value(table) if callable(value) else value
+        else:
+            record[name] = value
+    return record
+
+
+def _scaled_B(factor):
+    return lambda table: [[b * factor for b in row] for row in table["B_T"]]
+
+
+def _string_current(table):
+    return ["0.5", *table["current_A"][1:]]
+
+
+TAMPERED_LAWS = [  # class 5: every field of a tabulated law checked by the loader
+    refused(f"simulate-table-{name}", "simulate", *TINY_SIM, "--out", "out", "--calibration",
+            "cal.json", setup=_both(_existing, _calibration(_table_law(**change))),
+            words=("--calibration", *words))
+    for name, change, words in [
+        ("current-string", {"table_current_A": _string_current}, ("current_A",)),
+        ("B-times-1e300", {"table_B_T": _scaled_B(1e300)}, ("B_T",)),
+        ("X1-negative", {"X1": -1.0}, ("X1",)),
+        ("B-negative", {"table_B_T": _scaled_B(-1.0)}, ("B_T",)),
+        ("B-boolean", {"table_B_T": [[True] * 5] * 3}, ("B_T",)),
+        ("B-ragged", {"table_B_T": lambda t: [row[:4] for row in t["B_T"]]}, ("B_T",)),
+        ("B-null", {"table_B_T": lambda t: [[None, *row[1:]] for row in t["B_T"]]}, ("B_T",)),
+        ("films-decreasing", {"table_film_thickness_m": lambda t: t["film_thickness_m"][::-1]},
+         ("film_thickness",)),
+        ("currents-not-increasing", {"table_current_A": [0.5, 0.5, 2.0]}, ("current_A",)),
+        ("B-not-rising-with-current", {"table_B_T": lambda t: t["B_T"][::-1]}, ("B_T",)),
+        ("permeance-missing", {"table_B_per_A_at_zero_current_T_per_A": None}, ("B_per_A",)),
+        ("table-is-a-list", {"tabulated_law": [1, 2]}, ("tabulated_law",)),
+        ("film-range-reversed", {"sweep": {"film_thickness_range_m": [4e-3, 1e-3]}},
+         ("film_thickness_range",)),
+    ]
+]
+
+
+def _study_file(text, name="study.toml"):
+    return _both(_existing, _write(name, text))
+
+
+STUDY_CAL = '[study]\nquick = true\ncalibration = "cal.json"\n[vary]\n"rotor.mass_kg" = [20, 21]\n'
+STUDY_CONFIG = '[study]\nquick = true\ncalibration = "config"\n[vary]\n"rotor.mass_kg" = [20, 21]\n'
+STUDY_INPUTS = [  # class 3: everything a study or an optimisation needs, before the first file
+    refused("study-calibration-truncated", "study", "study.toml", "-q", "--out", "out",
+            setup=_both(_study_file(STUDY_CAL), _calibration('{"X1": 0.32, "X2": 6')),
+            words=("calibration",)),
+    refused("study-calibration-tampered-table", "study", "study.toml", "-q", "--out", "out",
+            setup=_both(_study_file(STUDY_CAL),
+                        _calibration(_table_law(table_B_T=_scaled_B(1e300)))), words=("B_T",)),
+    refused("study-calibration-X1-string", "study", "study.toml", "-q", "--out", "out",
+            setup=_both(_study_file(STUDY_CAL), _calibration(cal(X1="0.3"))), words=("X1",)),
+    refused("study-range-num-1e9", "study", "study.toml", "-q", "--out", "out", timeout=20,
+            setup=_study_file('[vary]\n"rotor.mass_kg" = {start = 10, stop = 30, '
+                              'num = 1000000000}\n'), words=("num", "max_points")),
+    refused("study-range-product-too-large", "study", "study.toml", "-q", "--out", "out",
+            setup=_study_file('[vary]\n"rotor.mass_kg" = {start = 10, stop = 30, num = 1500}'
+                              '\n"rotor.eccentricity_um" = {start = 100, stop = 300, '
+                              'num = 1500}\n'), words=("max_points",), timeout=20),
+    refused("study-sample-n-1e12", "study", "study.toml", "-q", "--out", "out", timeout=20,
+            setup=_study_file('[sample]\nn = 1000000000000\n[vary]\n'
+                              '"rotor.mass_kg" = {low = 10, high = 30}\n'),
+            words=("max_points",)),
+    refused("study-point-cross-key", "study", "study.toml", "-q", "--out", "out",
+            setup=_study_file(STUDY_CONFIG.replace('"rotor.mass_kg" = [20, 21]',
+                                                   '"current.low_A" = [1.0, 2.5]')),
+            words=("low_A",)),
+    refused("optimize-popsize-100000", "optimize", "--quick", "-q", "--calibration", "config",
+            "--out", "out", "--popsize", "100000", words=("--popsize", "limit")),
+    refused("optimize-maxiter-huge", "optimize", "--quick", "-q", "--calibration", "config",
+            "--out", "out", "--maxiter", "1000000", words=("--maxiter", "limit")),
+    refused("optimize-high-above-max-current", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--bound", "high_A=1.5:3", words=("--bound", "high_A",
+                                                                        "max_current")),
+    refused("optimize-low-negative", "optimize", "--quick", "-q", "--calibration", "config",
+            "--out", "out", "--bound", "low_A=-1:0.5", words=("--bound", "low_A")),
+    refused("optimize-speed-beyond-profile", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--bound", "end_rad_per_s=200:5000",
+            words=("--bound", "end_rad_per_s")),
+    refused("optimize-bounds-exclude-own-schedule", "optimize", "--quick", "-q",
+            "--calibration", "config", "--out", "out", "--bound", "high_A=1.5:1.9",
+            words=("--bound",)),
+    refused("optimize-calibration-tampered", "optimize", "--quick", "-q", "--calibration",
+            "cal.json", "--out", "out",
+            setup=_both(_existing, _calibration(_table_law(X1=-1.0))), words=("X1",)),
+    refused("optimize-max-evaluations-zero", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--max-evaluations", "0", words=("--max-evaluations",)),
+]
+
+DASK = [  # class 4: the --scheduler address, checked and connected before anything is written
+    refused(f"study-scheduler-{name}", "study", "study.toml", "-q", "--out", "out",
+            "--executor", "dask", "--scheduler", address, setup=_study_file(STUDY_CONFIG),
+            words=("--scheduler",), timeout=30)
+    for name, address in [("garbage", "garbage"), ("no-port", "tcp://127.0.0.1"),
+                          ("port-too-large", "tcp://127.0.0.1:99999"),
+                          ("refused-port", "tcp://127.0.0.1:1"),
+                          ("unknown-host", "tcp://no-such-host.invalid:8786"),
+                          ("empty", ""), ("scheme-only", "tcp://")]
+] + [
+    refused("optimize-scheduler-garbage", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--executor", "dask", "--scheduler", "not an address",
+            words=("--scheduler",), timeout=30),
+    refused("optimize-scheduler-refused", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--executor", "dask", "--scheduler", "127.0.0.1:1",
+            words=("--scheduler",), timeout=30),
+    refused("study-scheduler-with-local", "study", "study.toml", "-q", "--out", "out",
+            "--scheduler", "tcp://127.0.0.1:1", setup=_study_file(STUDY_CONFIG),
+            words=("--scheduler",)),
+]
+
+TARGETS = [  # class 7: every target path checked before the first write
+    refused("run-out-child-mesh-is-a-file", "run", "--quick", "-q", "--out", "out",
+            setup=_both(_existing, _file("out/mesh")), words=("mesh",)),
+    refused("run-out-child-simulate-is-a-file", "run", "--quick", "-q", "--out", "out",
+            setup=_both(_existing, _file("out/simulate")), words=("simulate",)),
+    refused("simulate-out-empty", "simulate", *TINY_SIM, "--out", "", setup=_existing,
+            words=("--out",)),
+    refused("run-out-empty", "run", "--quick", "-q", "--out", "", setup=_existing,
+            words=("--out",)),
+    refused("study-out-empty", "study", "study.toml", "-q", "--out", "",
+            setup=_study_file(STUDY_CONFIG), words=("--out",)),
+]
+
+SANITY = [  # class 8: physical sanity as a validation rule, before anything runs
+    refused(f"{command}-{key.replace('.', '-')}-{value}", command, *args, "--out", "out",
+            "--set", f"{key}={value}", words=(key.partition(".")[2],))
+    for command, args in (("run", ("--quick", "-q")),)
+    for key, value in [("speed.campbell_max_speed_rad_per_s", "1e308"),
+                       ("geometry.air_margin_m", "1e308"),
+                       ("rotor.cage_stiffness_N_per_m", "[0, 0]"),
+                       ("speed.omega_end_rpm", "1e308"),
+                       ("rotor.mass_kg", "1e300"), ("damper.radius_m", "1e200"),
+                       ("rotor.eccentricity_m", "1e100"), ("speed.end_time_s", "1e300"),
+                       ("fluid.viscosity_Pa_s", "1e200"), ("geometry.max_current_A", "1e30"),
+                       ("speed.table_speeds_rad_per_s", "[50, 1e300]")]
+] + [
+    refused("simulate-table-speed-1e300", "simulate", *TINY_SIM, "--out", "out", "--set",
+            "speed.profile=table", "--set", "speed.table_speeds_rad_per_s=[50, 1e300]",
+            words=("table_speeds",)),
+    refused("campbell-max-speed-1e308-rpm", "campbell", "-q", "--out", "out", "--set",
+            "speed.campbell_max_speed_rpm=1e308", words=("campbell_max_speed",)),
+    refused("study-point-beyond-sanity", "study", "study.toml", "-q", "--out", "out",
+            setup=_study_file(STUDY_CONFIG.replace("[20, 21]", "[20, 1e300]")),
+            words=("mass_kg",)),
+]
+
+SURPRISES = [  # class 9: refused where the result would be wrong
+    refused("simulate-nonlinear-without-calibration", "simulate", *TINY_SIM, "--out", "out",
+            "--config", str(Path(__file__).resolve().parents[1] / "examples" / "realistic.toml"),
+            words=("--calibration", "nonlinear")),
+    refused("simulate-nonlinear-set-without-calibration", "simulate", *TINY_SIM, "--out", "out",
+            "--set", "materials.model=nonlinear", words=("--calibration",)),
+]
+
+NEW_SURFACES = TAMPERED_LAWS + STUDY_INPUTS + DASK + TARGETS + SANITY + SURPRISES
+
+REFUSED = (USAGE + CONFIG_VALUES + CONFIG_FILES + CALIBRATION_FILES + PLACES + RUN_STAGE_INPUTS
+           + SIZES + NEW_SURFACES)
 
 
 @pytest.fixture(scope="module")

@@ -12,18 +12,23 @@ be a module-level function (pickled to the workers) that catches its own computa
 """
 
 import concurrent.futures
+import contextlib
 import logging
 import multiprocessing
 import os
+import re
+import socket
 
 from mrcal.errors import ConfigError
+from mrcal.io import interrupts
 
 DASK_MISSING = "--executor dask needs the optional extra: pip install 'mrcal-sfd[dask]'"
 
 
 def _worker_init(level):
     """A pool worker logs warnings (its per-case messages would interleave with the other
-    workers'), everything with -v, and draws no bars."""
+    workers'), everything with -v, and draws no bars; the parent alone handles Ctrl-C."""
+    interrupts.in_worker()
     level = level if level <= logging.DEBUG else max(level, logging.WARNING)
     logging.basicConfig(level=level, format="mrcal: %(message)s", force=True)
     logging.getLogger("skfem").setLevel(max(level, logging.WARNING))
@@ -54,22 +59,47 @@ class LocalExecutor:
         # spawn: a fresh interpreter per worker, safe whatever threads the parent holds
         context = multiprocessing.get_context("spawn")
         level = logging.getLogger("mrcal").getEffectiveLevel()
-        self._pool = concurrent.futures.ProcessPoolExecutor(
-            self.workers, mp_context=context, initializer=_worker_init, initargs=(level,))
+        with interrupts.deferred():  # a signal here would be swallowed by the pool's callbacks
+            self._pool = concurrent.futures.ProcessPoolExecutor(
+                self.workers, mp_context=context, initializer=_worker_init, initargs=(level,))
         return self
 
     def __exit__(self, kind, error, trace):
-        # interrupted: drop what has not started; the finished points are already saved
-        self._pool.shutdown(wait=kind is None, cancel_futures=kind is not None)
-        self._pool = None
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        if kind is None:
+            with interrupts.deferred():
+                pool.shutdown(wait=True)
+            return
+        # interrupted or failed: stop the workers now (a run-up can last minutes, and a
+        # worker is never waited on); the finished points are already saved
+        with interrupts.deferred():
+            for process in list((getattr(pool, "_processes", None) or {}).values()):
+                with contextlib.suppress(OSError, ValueError, AttributeError):
+                    process.kill()
+            pool.shutdown(wait=False, cancel_futures=True)
+
+    def check_folder(self, folder):
+        """The workers are processes of this machine: they see every folder it sees."""
+
+    def _submit_all(self, fn, items):
+        with interrupts.deferred():
+            return {self._pool.submit(fn, item): i for i, item in enumerate(items)}
 
     def completed(self, fn, items):
-        futures = {self._pool.submit(fn, item): i for i, item in enumerate(items)}
+        futures = self._submit_all(fn, items)
         for future in concurrent.futures.as_completed(futures):
+            interrupts.check()
             yield futures[future], future.result()
 
     def map(self, fn, items):
-        return list(self._pool.map(fn, items))
+        futures = self._submit_all(fn, items)
+        results = [None] * len(futures)
+        for future in concurrent.futures.as_completed(futures):
+            interrupts.check()
+            results[futures[future]] = future.result()
+        return results
 
     __call__ = map
 
@@ -118,17 +148,36 @@ class DaskExecutor:
             self._client = distributed.Client(self._cluster)
         else:
             try:
-                self._client = distributed.Client(self.address, timeout="20s")
-            except OSError as error:
+                self._client = distributed.Client(self.address,
+                                                  timeout=f"{CONNECT_TIMEOUT_S:g}s")
+            except (OSError, TimeoutError) as error:
                 raise ConfigError(f"--scheduler {self.address}: cannot reach the Dask "
-                                  f"scheduler: {error}") from None
+                                  f"scheduler within {CONNECT_TIMEOUT_S:g} s: "
+                                  f"{_one_line(error)}") from None
+            except Exception:  # e.g. a MemoryError decoding another protocol's bytes
+                raise ConfigError(f"--scheduler {self.address}: the address answers, but not "
+                                  "as a Dask scheduler") from None
         return self
 
     def __exit__(self, kind, error, trace):
-        self._client.close()
-        if self._cluster is not None:
-            self._cluster.close()
-        self._client = self._cluster = None
+        client, cluster, self._client, self._cluster = self._client, self._cluster, None, None
+        # bounded: an interrupted study must exit, whatever state the cluster is in
+        for closing in (client, cluster):
+            if closing is not None:
+                with contextlib.suppress(Exception):
+                    closing.close(timeout=CLOSE_TIMEOUT_S)
+
+    def check_folder(self, folder):
+        """Refuse an output folder that a worker does not see (another machine's path)."""
+        try:
+            seen = self._client.run(os.path.isdir, str(folder))
+        except Exception as error:
+            raise ConfigError(f"--scheduler {self.address}: cannot ask the workers whether they "
+                              f"see {folder}: {_one_line(error)}") from None
+        blind = [worker for worker, ok in seen.items() if not ok]
+        if blind:
+            raise ConfigError(f"--out {folder}: not visible to {len(blind)} of {len(seen)} Dask "
+                              f"workers (first: {blind[0]}); use a folder they share")
 
     def completed(self, fn, items):
         from dask import distributed
@@ -145,8 +194,54 @@ class DaskExecutor:
     __call__ = map
 
 
+CONNECT_TIMEOUT_S = 5.0  # a scheduler answers in milliseconds; no answer in 5 s is none
+CLOSE_TIMEOUT_S = 5.0
+_ADDRESS = re.compile(r"(?:(?P<scheme>tcp|tls|ws|wss)://)?"
+                      r"(?P<host>[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?|\[[0-9A-Fa-f:.]+\])"
+                      r":(?P<port>[0-9]{1,5})")
+
+
+def _one_line(error):
+    return " ".join(str(error).split()) or type(error).__name__
+
+
+def scheduler_address(text):
+    """``(address, host, port)`` of a ``--scheduler`` value such as ``tcp://10.0.0.5:8786``
+    (or ``10.0.0.5:8786``), checked for its form only; else ConfigError naming --scheduler."""
+    match = _ADDRESS.fullmatch(text.strip()) if isinstance(text, str) else None
+    port = int(match["port"]) if match else 0
+    if match is None or not 0 < port < 65536:
+        raise ConfigError(f"--scheduler {text}: expected a Dask scheduler address "
+                          "[tcp://]HOST:PORT, e.g. tcp://10.0.0.5:8786")
+    scheme = match["scheme"] or "tcp"
+    return f"{scheme}://{match['host']}:{port}", match["host"].strip("[]"), port
+
+
+def probe_scheduler(text):
+    """Check that something listens at the ``--scheduler`` address, within
+    :data:`CONNECT_TIMEOUT_S` (before anything is written); returns the address."""
+    address, host, port = scheduler_address(text)
+    try:
+        with socket.create_connection((host, port), timeout=CONNECT_TIMEOUT_S):
+            pass
+    except socket.gaierror:
+        raise ConfigError(f"--scheduler {text}: unknown host {host!r}") from None
+    except TimeoutError:
+        raise ConfigError(f"--scheduler {text}: no answer within {CONNECT_TIMEOUT_S:g} s "
+                          "(is the address routable?)") from None
+    except ConnectionRefusedError:
+        raise ConfigError(f"--scheduler {text}: connection refused: no scheduler listens "
+                          f"on port {port}") from None
+    except (OSError, OverflowError, ValueError) as error:
+        raise ConfigError(f"--scheduler {text}: cannot connect: "
+                          f"{getattr(error, 'strerror', None) or _one_line(error)}") from None
+    return address
+
+
 def executor_from(kind, workers=None, scheduler=None):
     """The executor of the command-line options ``--executor``, ``--workers``, ``--scheduler``."""
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise ConfigError(f"--workers: expected a positive integer, got {workers!r}")
     if kind == "local":
         if scheduler is not None:
             raise ConfigError("--scheduler: only with --executor dask")
@@ -156,5 +251,5 @@ def executor_from(kind, workers=None, scheduler=None):
             import dask.distributed  # noqa: F401  (fail before anything is written)
         except ImportError:
             raise ConfigError(DASK_MISSING) from None
-        return DaskExecutor(scheduler, workers)
+        return DaskExecutor(None if scheduler is None else probe_scheduler(scheduler), workers)
     raise ConfigError(f"--executor: must be local or dask, got {kind!r}")

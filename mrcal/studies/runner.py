@@ -165,29 +165,31 @@ def run_study(spec, out, executor, options=StudyOptions()):
     StudyResult
     """
     resolved = spec.studies()  # every point validated before anything is written
-    out = Path(out)
+    out = Path(out).absolute()  # the workers' working folder is not the caller's
     started = time.perf_counter()
-    with result_folder(out, nested=False) as out:
-        write_run_info(out, spec.base, options.argv)
-        _remove_stale_points(out, {p for p, _, _ in resolved})
-        keys, upstream_tasks = _upstream_of(spec, resolved, out, options.resume, options.argv)
-        info = {"study_file": spec.source, "keys": list(spec.keys), "quick": spec.quick,
-                "calibration": spec.calibration.label, "executor": repr(executor),
-                "design": type(spec.design).__name__, "points_total": len(resolved)}
-        with executor:
+    with executor:  # connected (and the folder checked) before the first file
+        out.mkdir(parents=True, exist_ok=True)
+        executor.check_folder(out)
+        with result_folder(out, nested=False) as out:
+            write_run_info(out, spec.base, options.argv)
+            _remove_stale_points(out, {p for p, _, _ in resolved})
+            keys, upstream_tasks = _upstream_of(spec, resolved, out, options.resume, options.argv)
+            info = {"study_file": spec.source, "keys": list(spec.keys), "quick": spec.quick,
+                    "calibration": spec.calibration.label, "executor": repr(executor),
+                    "design": type(spec.design).__name__, "points_total": len(resolved)}
             upstream = _compute_upstream(executor, upstream_tasks, spec)
             info["upstream"] = upstream
             tasks = [_point_task(spec, out, point, values, study, upstream[keys[point]],
                                  keys[point], options) for point, values, study in resolved]
             rows = _run_points(executor, tasks, spec, out, info, options)
-        info["wall_time_s"] = time.perf_counter() - started
-        page = _finish(out, rows, spec, info, options)
-        for point, _, _ in resolved:  # the outer manifest covers each point's manifest
-            if (out / "points" / point / MANIFEST).exists():
-                record_written(out / "points" / point / MANIFEST)
-        for key in upstream_tasks:
-            if (out / "upstream" / key / MANIFEST).exists():
-                record_written(out / "upstream" / key / MANIFEST)
+            info["wall_time_s"] = time.perf_counter() - started
+            page = _finish(out, rows, spec, info, options)
+            for point, _, _ in resolved:  # the outer manifest covers each point's manifest
+                if (out / "points" / point / MANIFEST).exists():
+                    record_written(out / "points" / point / MANIFEST)
+            for key in upstream_tasks:
+                if (out / "upstream" / key / MANIFEST).exists():
+                    record_written(out / "upstream" / key / MANIFEST)
     return StudyResult(out, sorted(rows, key=lambda r: r["point"]), upstream, page)
 
 
