@@ -505,13 +505,30 @@ REFUSED = (USAGE + CONFIG_VALUES + CONFIG_FILES + CALIBRATION_FILES + PLACES + R
            + SIZES + NEW_SURFACES)
 
 
+# the hostile inputs of the new surfaces: a representative of each group runs by default, the
+# rest with -m slow (each case is mostly an interpreter start-up)
+_DEFAULT_NEW = {"simulate-table-current-string", "simulate-table-B-times-1e300",
+                "simulate-table-X1-negative", "study-calibration-truncated",
+                "study-range-num-1e9", "optimize-popsize-100000",
+                "optimize-high-above-max-current", "study-scheduler-garbage",
+                "study-scheduler-refused-port", "run-out-child-mesh-is-a-file",
+                "simulate-out-empty", "run-speed-campbell_max_speed_rad_per_s-1e308",
+                "run-rotor-cage_stiffness_N_per_m-[0, 0]",
+                "simulate-nonlinear-without-calibration"}
+
+
+def _marked(cases):
+    return [case if case.id in _DEFAULT_NEW or case not in NEW_SURFACES
+            else pytest.param(case, marks=pytest.mark.slow) for case in cases]
+
+
 @pytest.fixture(scope="module")
 def refused_runs(request, tmp_path_factory):
     cases = selected_cases(request, REFUSED, "refused_runs")
     return run_batch(cases, lambda name: tmp_path_factory.mktemp(name[:40]))
 
 
-@pytest.mark.parametrize("case", REFUSED, ids=lambda case: case.id)
+@pytest.mark.parametrize("case", _marked(REFUSED), ids=lambda case: case.id)
 def test_hostile_input_is_refused_with_one_line_and_nothing_written(case, refused_runs):
     ran = refused_runs[case.id]
     outcome = ran.outcome
@@ -1057,3 +1074,181 @@ def test_a_simulate_onto_a_full_disk_keeps_the_earlier_result(small_disk, tmp_pa
     assert {"config.toml", "version.json"} <= after.keys()
     assert after["config.toml"] == before["config.toml"]
     assert after["version.json"] == before["version.json"]
+
+
+# ================================================================ issue 22: tests by class
+
+# ---------------------------------------------------------------- class 6: the Python API
+
+def _api_misuse():
+    import numpy as np
+
+    import mrcal
+
+    study = mrcal.Study.default()
+    return {
+        "with_values(None)": (lambda: study.with_values(None), "values"),
+        "with_values('a=b')": (lambda: study.with_values("a=b"), "values"),
+        "with_values([...])": (lambda: study.with_values([("rotor.mass_kg", 3)]), "values"),
+        "with_values({1: 2})": (lambda: study.with_values({1: 2}), "values"),
+        "with_values low above high": (lambda: study.with_values(
+            {"current.low_A": 2, "current.high_A": 1}), "current.high_A"),
+        "with_values beyond sanity": (lambda: study.with_values(
+            {"speed.omega_end_rpm": 1e308}), "omega_end"),
+        "simulate(None)": (lambda: mrcal.simulate(None), "study"),
+        "simulate('study.toml')": (lambda: mrcal.simulate("study.toml"), "study"),
+        "simulate(S, options={...})": (lambda: mrcal.simulate(study, options={"quick": True}),
+                                       "options"),
+        "simulate(S, law=3)": (lambda: mrcal.simulate(study, law=3), "law"),
+        "simulate(S, bogus=1)": (lambda: mrcal.simulate(study, bogus=1), "bogus"),
+        "campbell({...})": (lambda: mrcal.campbell({"rotor.mass_kg": 20}), "study"),
+        "calibrate(S, SimulateOptions())": (lambda: mrcal.calibrate(
+            study, mrcal.SimulateOptions()), "options"),
+        "mesh(S, CalibrateOptions())": (lambda: mrcal.mesh(study, mrcal.CalibrateOptions()),
+                                        "options"),
+        "run(S, '')": (lambda: mrcal.run(study, ""), "out"),
+        "run(S, None)": (lambda: mrcal.run(study, None), "out"),
+        "compare(3)": (lambda: mrcal.compare(3), "calibration"),
+        "run_study(None, ...)": (lambda: mrcal.run_study(None, "out", mrcal.LocalExecutor(1)),
+                                 "spec"),
+        "LocalExecutor(0)": (lambda: mrcal.LocalExecutor(0), "--workers"),
+        "OptimizeOptions(popsize=np.int64(0))": (lambda: mrcal.OptimizeOptions(popsize=0),
+                                                 "popsize"),
+        "with_values np.int64 accepted": (lambda: study.with_values(
+            {"rotor.mass_kg": np.int64(25), "current.high_A": np.float32(1.5)}), None),
+    }
+
+
+@pytest.mark.parametrize("name", list(_api_misuse()))
+def test_api_misuse_raises_a_value_or_type_error_naming_the_argument(name):
+    call, word = _api_misuse()[name]
+    if word is None:  # accepted like the plain Python number
+        study = call()
+        assert study.si("rotor")["mass"] == 25.0
+        return
+    with pytest.raises((ValueError, TypeError)) as raised:
+        call()
+    assert not isinstance(raised.value, AttributeError)
+    assert word in str(raised.value), str(raised.value)
+
+
+def test_a_save_onto_an_output_name_that_is_a_folder_leaves_no_partial_file(tmp_path):
+    import mrcal
+
+    study = mrcal.Study.default().with_values({"outputs.figures": False})
+    result = mrcal.campbell(study.with_values({"speed.campbell_points": 11}))
+    (tmp_path / "out" / "campbell.csv").mkdir(parents=True)
+    with pytest.raises(OSError):
+        result.save(tmp_path / "out")
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["campbell.csv"]
+    with pytest.raises(ValueError, match="folder"):
+        result.save("")
+
+
+# ---------------------------------------------------------------- class 2: locks of a tree
+
+def _foreign_lock(folder, pid):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / ".mrcal.lock").write_text(f"{pid}\n")
+
+
+def test_a_lock_of_pid_1_of_an_older_format_is_stale(tmp_path):
+    # pid 1 is alive but is no mrcal run (init, or the container's entry point)
+    _foreign_lock(tmp_path / "out", 1)
+    outcome = mrcal(("campbell", "-q", "--set", "speed.campbell_points=11", "--set",
+                     "outputs.figures=false", "--out", "out"), tmp_path, timeout=60)
+    _assert_clean_success(outcome)
+    assert not (tmp_path / "out" / ".mrcal.lock").exists()
+
+
+def test_a_lock_whose_pid_started_later_is_stale(tmp_path):
+    # the pid of this test's process, but a start time of another process: a reused pid
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / ".mrcal.lock").write_text(json.dumps(
+        {"pid": os.getpid(), "start": 1, "boot": None, "host": os.uname().nodename,
+         "since_ns": 0}))
+    outcome = mrcal(("campbell", "-q", "--set", "speed.campbell_points=11", "--set",
+                     "outputs.figures=false", "--out", "out"), tmp_path, timeout=60)
+    _assert_clean_success(outcome)
+
+
+@pytest.mark.parametrize("first, second", [
+    ("run", "simulate"),  # a parent busy: its child refused
+    ("simulate", "run"),  # a child busy: its parent refused
+], ids=["parent-then-child", "child-then-parent"])
+def test_a_busy_tree_refuses_a_parent_or_a_child(first, second, tmp_path):
+    folders = {"run": "X", "simulate": "X/simulate"}
+    busy = start((first, *SHORT_RUN, "--set", "current.cases=paper", "--out", folders[first]),
+                 tmp_path)
+    assert _wait_for(lambda: (tmp_path / folders[first] / ".mrcal.lock").exists(), 60)
+    other = mrcal((second, *SHORT_RUN, "--out", folders[second]), tmp_path, timeout=60)
+    busy.kill()
+    finish(busy, timeout=30)
+    assert not tracebacks(other), other.describe()
+    assert other.status == 2, other.describe()
+    assert len(other.err_lines) == 1 and str(busy.pid) in other.err_lines[0], other.describe()
+
+
+def test_a_simultaneous_start_on_one_tree_lets_at_most_one_run(tmp_path):
+    args = ("campbell", "-q", "--set", "speed.campbell_points=2001", "--set",
+            "outputs.figures=false")
+    runs = [start((*args, "--out", out), tmp_path) for out in ("X", "X/a", "X/a/b", "X")]
+    outcomes = [finish(p, timeout=120) for p in runs]
+    for outcome in outcomes:
+        assert outcome.status in (0, 2) and not tracebacks(outcome), outcome.describe()
+    # every refusal names the lock; at most one command wrote at a time: a refused one wrote
+    # nothing, so if two succeeded, they ran one after the other (never both at once)
+    refused = [o for o in outcomes if o.status == 2]
+    assert all("in use" in o.err_lines[0] for o in refused), [o.err for o in refused]
+    assert refused, "four commands on one tree all succeeded at once"
+
+
+# ---------------------------------------------------------------- class 1: signals
+
+STUDY_TOML = ('[study]\nquick = true\ncalibration = "config"\n[vary]\n'
+              '"rotor.eccentricity_um" = [150, 200, 250, 300]\n')
+INTERRUPTED = {
+    "study": ("study", "study.toml", "-q", "--workers", "2", "--out", "out"),
+    "optimize": ("optimize", "--quick", "-q", "--calibration", "config", "--workers", "2",
+                 "--popsize", "2", "--maxiter", "2", "--out", "out"),
+}
+
+
+def _assert_interrupted(outcome, sig):
+    assert outcome.status is not None, f"hang after {sig!r}\n{outcome.describe()}"
+    assert not tracebacks(outcome), outcome.describe()
+    assert "Exception ignored" not in outcome.err, outcome.describe()
+    if outcome.status == 0:  # finished before the signal arrived
+        return
+    assert outcome.status in (130 if sig == signal.SIGINT else 143, -sig), outcome.describe()
+    assert len(outcome.err_lines) <= 1, outcome.describe()
+
+
+def _signal_at(command, delay_s, sig, tmp_path):
+    (tmp_path / "study.toml").write_text(STUDY_TOML)
+    process = start(INTERRUPTED[command], tmp_path)
+    time.sleep(delay_s)
+    interrupt(process, sig)
+    outcome = finish(process, timeout=60)
+    _assert_interrupted(outcome, sig)
+    assert leftovers(tmp_path) == []
+    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True)
+    assert children.stdout.strip() == "", "pool workers left running"
+    return outcome
+
+
+@pytest.mark.parametrize("command, delay_s, sig", [
+    ("study", 0.02, signal.SIGTERM),  # imports
+    ("study", 4.0, signal.SIGINT),  # pool start-up and the points
+    ("optimize", 5.0, signal.SIGTERM),  # the generations on the pool
+], ids=["study-imports-term", "study-pool-int", "optimize-pool-term"])
+def test_a_signal_ends_study_and_optimize_with_130_or_143(command, delay_s, sig, tmp_path):
+    _signal_at(command, delay_s, sig, tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["int", "term"])
+@pytest.mark.parametrize("delay_s", [0.01, 0.1, 0.3, 0.8, 1.5, 2.5, 3.5, 5.0, 7.0, 10.0])
+@pytest.mark.parametrize("command", list(INTERRUPTED))
+def test_a_signal_at_any_moment_of_study_and_optimize(command, delay_s, sig, tmp_path):
+    _signal_at(command, delay_s, sig, tmp_path)
