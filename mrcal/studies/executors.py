@@ -13,6 +13,7 @@ be a module-level function (pickled to the workers) that catches its own computa
 
 import concurrent.futures
 import contextlib
+import gc
 import logging
 import multiprocessing
 import os
@@ -78,7 +79,11 @@ class LocalExecutor:
             for process in list((getattr(pool, "_processes", None) or {}).values()):
                 with contextlib.suppress(OSError, ValueError, AttributeError):
                     process.kill()
-            pool.shutdown(wait=False, cancel_futures=True)
+            # the killed workers break the pool at once, so this wait is short; it releases
+            # the pool's semaphores (else the resource tracker warns about them at exit)
+            pool.shutdown(wait=True, cancel_futures=True)
+            del pool
+            gc.collect()
 
     def check_folder(self, folder):
         """The workers are processes of this machine: they see every folder it sees."""
