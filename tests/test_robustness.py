@@ -1216,6 +1216,10 @@ INTERRUPTED = {
 
 def _assert_interrupted(outcome, sig):
     assert outcome.status is not None, f"hang after {sig!r}\n{outcome.describe()}"
+    if "init_import_site" in outcome.err:
+        # the signal came while CPython itself was starting (importing site, before the first
+        # line of mrcal): the interpreter reports that, not mrcal; nothing was written
+        return
     assert not tracebacks(outcome), outcome.describe()
     assert "Exception ignored" not in outcome.err, outcome.describe()
     if outcome.status == 0:  # finished before the signal arrived
@@ -1252,3 +1256,56 @@ def test_a_signal_ends_study_and_optimize_with_130_or_143(command, delay_s, sig,
 @pytest.mark.parametrize("command", list(INTERRUPTED))
 def test_a_signal_at_any_moment_of_study_and_optimize(command, delay_s, sig, tmp_path):
     _signal_at(command, delay_s, sig, tmp_path)
+
+
+def _signal_after_line(args, text, delay_s, sig, folder):
+    """Start ``mrcal *args`` (logging on), send ``sig`` ``delay_s`` after the first stderr line
+    holding ``text``; the Outcome (stderr whole)."""
+    process = start(args, folder)
+    began = time.perf_counter()
+    lines = []
+    for line in process.stderr:
+        lines.append(line)
+        if text in line:
+            break
+    time.sleep(delay_s)
+    interrupt(process, sig)
+    signalled = time.perf_counter()
+    outcome = finish(process, timeout=60, started=began)
+    outcome.err = "".join(lines) + outcome.err
+    outcome.after_signal_s = time.perf_counter() - signalled
+    return outcome, process
+
+
+# the run of the issue's example, with the nonlinear magnetics whose sweep runs on a pool
+NONLINEAR_CALIBRATE = ("run", *[a for a in SHORT_RUN if a != "-q"], "--set",
+                       "materials.model=nonlinear", "--set", "outputs.figures=false", "--out",
+                       "run")
+
+
+@pytest.mark.parametrize("delay_s, sig", [(0.05, signal.SIGINT), (1.5, signal.SIGTERM)],
+                         ids=["int-pool-start", "term-sweep"])
+def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, tmp_path):
+    # the nonlinear sweep runs its chains on a pool of two processes
+    outcome, process = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig,
+                                          tmp_path)
+    assert outcome.status == (130 if sig == signal.SIGINT else 143), outcome.describe()
+    assert not tracebacks(outcome) and "Exception ignored" not in outcome.err, \
+        outcome.describe()
+    assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
+    # the workers are killed, not waited on: a chain of the sweep lasts many seconds; 5 s
+    # leaves room for a loaded machine
+    assert outcome.after_signal_s < 5.0, outcome.describe()
+    assert leftovers(tmp_path) == []
+    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True)
+    assert children.stdout.strip() == "", "pool workers left running"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["int", "term"])
+@pytest.mark.parametrize("delay_s", [0.0, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0])
+def test_a_signal_at_any_moment_of_the_sweep_pool(delay_s, sig, tmp_path):
+    outcome, _ = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig, tmp_path)
+    _assert_interrupted(outcome, sig)
+    assert "Exception ignored" not in outcome.err, outcome.describe()
+    assert leftovers(tmp_path) == []

@@ -10,7 +10,6 @@ mesh topology (geometry.mesher), so the system pattern and ordering are computed
 import multiprocessing
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -21,6 +20,7 @@ from fem.linear_solver import factorized_solve
 from geometry import GeometryError, mesh_section
 from geometry.errors import mm
 from geometry.regions import FILM_NAME
+from mrcal.io import interrupts
 from mrcal.io.progress import progress
 
 REFERENCE_CURRENT = 1.0  # A; the one solve that linear materials scale to every current
@@ -248,10 +248,12 @@ def run_sweep(section, materials, spacing, sweep, solver=factorized_solve, worke
                            solver, "FEM sweep", max_cg)
     chains = [c for c in balanced_chains(eccentricities, workers) if c.size]
     context = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
-    with ProcessPoolExecutor(len(chains), mp_context=context) as pool:
-        futures = [pool.submit(_chain_in_worker, (section, materials, spacing, chain,
-                                                  sweep.solved_currents, solver, None, max_cg))
-                   for chain in chains]
+    with interrupts.process_pool(len(chains), context) as pool:  # Ctrl-C stops the workers
+        with interrupts.deferred():
+            futures = [pool.submit(_chain_in_worker, (section, materials, spacing, chain,
+                                                      sweep.solved_currents, solver, None,
+                                                      max_cg))
+                       for chain in chains]
         done = progress(futures, total=len(futures), desc="FEM sweep (chains)")
         return [result for future in done for result in future.result()]
 

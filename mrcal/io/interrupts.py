@@ -75,3 +75,40 @@ def in_worker():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
+
+
+@contextlib.contextmanager
+def process_pool(workers, mp_context, **kwargs):
+    """A ``concurrent.futures.ProcessPoolExecutor`` that an interrupt cannot hang: started
+    and shut down inside :func:`deferred`, its workers ignoring Ctrl-C (:func:`in_worker`, or
+    ``initializer`` which must call it), and killed, never waited on, when the body raises."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    kwargs.setdefault("initializer", in_worker)
+    with deferred():
+        pool = ProcessPoolExecutor(workers, mp_context=mp_context, **kwargs)
+    try:
+        yield pool
+    except BaseException:
+        stop_pool(pool)
+        raise
+    with deferred():
+        pool.shutdown(wait=True)
+
+
+def stop_pool(pool):
+    """Kill the workers of ``pool`` and shut it down (the killed workers break it at once,
+    so the wait is short; it releases the pool's semaphores, which the multiprocessing
+    resource tracker would otherwise report at exit)."""
+    import gc
+
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+    try:
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            with contextlib.suppress(OSError, ValueError, AttributeError):
+                process.kill()
+        pool.shutdown(wait=True, cancel_futures=True)
+        del pool
+        gc.collect()
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)

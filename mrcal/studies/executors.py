@@ -13,7 +13,6 @@ be a module-level function (pickled to the workers) that catches its own computa
 
 import concurrent.futures
 import contextlib
-import gc
 import logging
 import multiprocessing
 import os
@@ -51,7 +50,7 @@ class LocalExecutor:
         if not isinstance(workers, int) or workers < 1:
             raise ConfigError(f"--workers: expected a positive integer, got {workers!r}")
         self.workers = workers
-        self._pool = None
+        self._pool = self._session = None
 
     def __repr__(self):
         return f"LocalExecutor(workers={self.workers})"
@@ -60,30 +59,16 @@ class LocalExecutor:
         # spawn: a fresh interpreter per worker, safe whatever threads the parent holds
         context = multiprocessing.get_context("spawn")
         level = logging.getLogger("mrcal").getEffectiveLevel()
-        with interrupts.deferred():  # a signal here would be swallowed by the pool's callbacks
-            self._pool = concurrent.futures.ProcessPoolExecutor(
-                self.workers, mp_context=context, initializer=_worker_init, initargs=(level,))
+        self._session = interrupts.process_pool(self.workers, context,
+                                                initializer=_worker_init, initargs=(level,))
+        self._pool = self._session.__enter__()
         return self
 
     def __exit__(self, kind, error, trace):
-        pool, self._pool = self._pool, None
-        if pool is None:
-            return
-        if kind is None:
-            with interrupts.deferred():
-                pool.shutdown(wait=True)
-            return
-        # interrupted or failed: stop the workers now (a run-up can last minutes, and a
-        # worker is never waited on); the finished points are already saved
-        with interrupts.deferred():
-            for process in list((getattr(pool, "_processes", None) or {}).values()):
-                with contextlib.suppress(OSError, ValueError, AttributeError):
-                    process.kill()
-            # the killed workers break the pool at once, so this wait is short; it releases
-            # the pool's semaphores (else the resource tracker warns about them at exit)
-            pool.shutdown(wait=True, cancel_futures=True)
-            del pool
-            gc.collect()
+        # interrupted or failed: the workers are killed, never waited on (a run-up can last
+        # minutes); the finished points are already saved
+        session, self._session, self._pool = self._session, None, None
+        return session.__exit__(kind, error, trace)
 
     def check_folder(self, folder):
         """The workers are processes of this machine: they see every folder it sees."""
