@@ -1309,3 +1309,108 @@ def test_a_signal_at_any_moment_of_the_sweep_pool(delay_s, sig, tmp_path):
     _assert_interrupted(outcome, sig)
     assert "Exception ignored" not in outcome.err, outcome.describe()
     assert leftovers(tmp_path) == []
+
+
+# ---------------------------------------------------------------- class 4: Dask addresses
+
+@pytest.mark.parametrize("text", ["garbage", "", "tcp://", "tcp://host", "host:0",
+                                  "host:65536", "tcp://host:port", "udp://host:8786",
+                                  "tcp://ho st:8786", "tcp://host:8786/path", ":8786",
+                                  "tcp://-host:8786", None, 8786])
+def test_a_scheduler_address_of_the_wrong_form_is_refused_naming_the_option(text):
+    from mrcal.studies.executors import scheduler_address
+
+    with pytest.raises(ValueError, match="--scheduler"):
+        scheduler_address(text)
+
+
+@pytest.mark.parametrize("text, address", [
+    ("tcp://10.0.0.5:8786", "tcp://10.0.0.5:8786"), ("10.0.0.5:8786", "tcp://10.0.0.5:8786"),
+    ("tls://sched.example.org:8786", "tls://sched.example.org:8786"),
+    ("tcp://[::1]:8786", "tcp://[::1]:8786")])
+def test_a_scheduler_address_of_the_right_form_is_accepted(text, address):
+    from mrcal.studies.executors import scheduler_address
+
+    assert scheduler_address(text)[0] == address
+
+
+def test_a_refused_scheduler_port_is_reported_at_once_without_writing(tmp_path):
+    from mrcal.studies.executors import CONNECT_TIMEOUT_S, executor_from
+
+    began = time.perf_counter()
+    with pytest.raises(ValueError, match="--scheduler .*refused"):
+        executor_from("dask", scheduler="tcp://127.0.0.1:1")
+    assert time.perf_counter() - began < CONNECT_TIMEOUT_S  # refused at once, not timed out
+
+
+def test_an_output_folder_the_dask_workers_do_not_see_is_refused(tmp_path):
+    pytest.importorskip("dask.distributed")
+    from mrcal.studies.executors import DaskExecutor
+
+    with DaskExecutor(workers=1, processes=False) as executor:
+        executor.check_folder(tmp_path)  # seen: no error
+        with pytest.raises(ValueError, match="--out .*not visible"):
+            executor.check_folder(tmp_path / "elsewhere")
+
+
+def test_a_relative_out_reaches_the_workers_as_an_absolute_path(tmp_path, monkeypatch):
+    import mrcal
+    from mrcal.studies.spec import parse_study_file
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "study.toml").write_text(STUDY_TOML.replace("[150, 200, 250, 300]", "[150]"))
+    spec = parse_study_file("study.toml", ["speed.end_time_s=0.02"])
+    seen = []
+
+    class Recording(mrcal.LocalExecutor):
+        def check_folder(self, folder):
+            seen.append(folder)
+
+    mrcal.run_study(spec, "rel/out", Recording(1))
+    assert seen == [tmp_path / "rel" / "out"] and seen[0].is_absolute()
+
+
+# ---------------------------------------------------------------- class 9: told, not silent
+
+def _warnings_of(argv, capfd):
+    from mrcal.cli import main
+
+    status = main([str(a) for a in argv])
+    return status, [line for line in capfd.readouterr().err.splitlines() if line.strip()]
+
+
+def test_a_quantity_given_in_two_units_is_one_warning(tmp_path, capfd):
+    (tmp_path / "s.toml").write_text("[rotor]\nmass_kg = 20\n")
+    status, lines = _warnings_of(["config", "show", "--config", tmp_path / "s.toml", "--set",
+                                  "rotor.mass_g=21000"], capfd)
+    assert status == 0 and len(lines) == 1, lines
+    assert "mass_kg" in lines[0] and "mass_g" in lines[0]
+    # the same unit twice is an ordinary override: no warning
+    status, lines = _warnings_of(["config", "show", "--config", tmp_path / "s.toml", "--set",
+                                  "rotor.mass_kg=21"], capfd)
+    assert status == 0 and lines == [], lines
+
+
+@pytest.mark.parametrize("keys", [
+    ["materials.steel_curve=aisi_1010"],
+    ["materials.fluid_curve=table", "materials.fluid_table_H_A_per_m=[0, 1e3, 1e4, 1e5, 1e6]",
+     "materials.fluid_table_B_T=[0, 0.01, 0.1, 0.6, 1.5]"]], ids=["steel-curve", "fluid-table"])
+def test_a_bh_curve_under_the_linear_model_is_one_warning(keys, capfd):
+    status, lines = _warnings_of(["config", "show", *[a for k in keys for a in ("--set", k)]],
+                                 capfd)
+    assert status == 0 and len(lines) == 1 and "materials.model" in lines[0], lines
+
+
+def test_a_clearance_outside_the_calibration_files_films_is_one_warning(tmp_path, capfd):
+    # films of 1.5 to 4 mm calibrated; the damper's default clearance 1 mm (inside the configured
+    # sweep, so the configuration's own warning stays silent)
+    (tmp_path / "cal.json").write_text(json.dumps(_table_law(
+        sweep={"film_thickness_range_m": [1.5e-3, 4e-3]})))
+    argv = ["simulate", *TINY_SIM, "--set", "current.cases=low", "--set",
+            "outputs.figures=false", "--calibration", tmp_path / "cal.json", "--out",
+            tmp_path / "out"]
+    status, lines = _warnings_of(argv, capfd)
+    assert status == 0, lines
+    assert len(lines) == 1 and "calibration file" in lines[0], lines
+    status, lines = _warnings_of([*argv, "--set", "damper.clearance_mm=2"], capfd)
+    assert status == 0 and lines == [], lines
