@@ -113,12 +113,21 @@ run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
 parse_study_file = _checked(_studies.parse_study_file, path=_kind(str, os.PathLike))
 run_study = _checked(_studies.run_study, spec=_kind(StudySpec), out=_folder,
                      executor=_kind(LocalExecutor, DaskExecutor), options=_kind(StudyOptions))
-optimize = _checked(_optimize.optimize, executor=_kind(LocalExecutor, DaskExecutor),
-                    options=_kind(OptimizeOptions))
+def _objective(name, value):
+    """An objective of :func:`optimize`: a callable with ``names`` and ``bounds``."""
+    if not callable(value) or not all(hasattr(value, a) for a in ("names", "bounds")):
+        raise ArgumentError(f"{name}: expected a callable with names and bounds (e.g. "
+                            f"mrcal.ScheduleObjective), got {type(value).__name__}")
+    return value
 
-__all__ = ["CalibrateOptions", "Calibration", "CampbellResult", "Comparison", "ConfigError",
-           "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions", "MeshResult",
-           "OptimizationResult", "OptimizeOptions", "RunOptions", "RunStopped", "RunUpCase",
-           "RunUps", "ScheduleObjective", "SimulateOptions", "Study", "ArgumentError", "StudyOptions",
-           "StudyResult", "StudySpec", "calibrate", "campbell", "compare", "default_space",
-           "mesh", "optimize", "parse_study_file", "run", "run_study", "simulate"]
+
+optimize = _checked(_optimize.optimize, objective=_objective,
+                    executor=_kind(LocalExecutor, DaskExecutor), options=_kind(OptimizeOptions))
+
+__all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult", "Comparison",
+           "ConfigError", "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions",
+           "MeshResult", "OptimizationResult", "OptimizeOptions", "RunOptions", "RunStopped",
+           "RunUpCase", "RunUps", "ScheduleObjective", "SimulateOptions", "Study",
+           "StudyOptions", "StudyResult", "StudySpec", "calibrate", "campbell", "compare",
+           "default_space", "mesh", "optimize", "parse_study_file", "run", "run_study",
+           "simulate"]

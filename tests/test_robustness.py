@@ -466,6 +466,11 @@ TARGETS = [  # class 7: every target path checked before the first write
             words=("--out",)),
     refused("study-out-empty", "study", "study.toml", "-q", "--out", "",
             setup=_study_file(STUDY_CONFIG), words=("--out",)),
+    refused("simulate-config-toml-is-a-folder", "simulate", *TINY_SIM, "--out", "out",
+            setup=lambda folder: (folder / "out" / "version.json").mkdir(parents=True),
+            words=("version.json",)),
+    refused("campbell-out-parent-is-a-file", "campbell", "-q", "--out", "f/g/h",
+            setup=_file("f"), words=("f",)),
 ]
 
 SANITY = [  # class 8: physical sanity as a validation rule, before anything runs
@@ -1109,6 +1114,8 @@ def _api_misuse():
         "run(S, '')": (lambda: mrcal.run(study, ""), "out"),
         "run(S, None)": (lambda: mrcal.run(study, None), "out"),
         "compare(3)": (lambda: mrcal.compare(3), "calibration"),
+        "optimize(None, ...)": (lambda: mrcal.optimize(None, mrcal.LocalExecutor(1)),
+                                "objective"),
         "run_study(None, ...)": (lambda: mrcal.run_study(None, "out", mrcal.LocalExecutor(1)),
                                  "spec"),
         "LocalExecutor(0)": (lambda: mrcal.LocalExecutor(0), "--workers"),

@@ -110,15 +110,24 @@ def checked_folder(folder, what="folder"):
     return Path(folder)
 
 
+# the files every save writes (write_run_info, the manifest)
+RUN_FILES = ("config.toml", "version.json", MANIFEST)
+
+
 def check_targets(folder, folders=()):
-    """Refuse before the first write: ``folder`` (or a parent) that is not a folder, and any
-    of the sub-folder names ``folders`` that exists as something else."""
+    """Refuse before the first write: ``folder`` (or a parent) that is not a folder, a file
+    name every save writes (:data:`RUN_FILES`) taken by a folder, and any of the sub-folder
+    names ``folders`` that exists as something else."""
     folder = Path(folder)
     for path in (folder, *folder.parents):
         if path.exists():
             if not path.is_dir():
                 raise ConfigError(f"{folder}: {path} exists and is not a folder")
             break
+    for name in RUN_FILES:
+        if (folder / name).is_dir():
+            raise ConfigError(f"{folder}: {folder / name} is a folder, where the run writes a "
+                              "file; remove it or choose another output folder")
     for name in folders:
         if (folder / name).exists() and not (folder / name).is_dir():
             raise ConfigError(f"{folder}: {folder / name} exists and is not a folder; remove "
