@@ -20,10 +20,13 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
 import pytest
+
+import hostile
 
 from hostile import (Case, changes, finish, interrupt, leftovers, mrcal, old_result, run_batch,
                      selected_cases, snapshot, start, tracebacks)
@@ -1421,3 +1424,40 @@ def test_a_clearance_outside_the_calibration_files_films_is_one_warning(tmp_path
     assert len(lines) == 1 and "calibration file" in lines[0], lines
     status, lines = _warnings_of([*argv, "--set", "damper.clearance_mm=2"], capfd)
     assert status == 0 and lines == [], lines
+
+
+_LOCKER = """
+import json, sys, time
+from mrcal.io.folder import locked
+folder, at = sys.argv[1], float(sys.argv[2])
+while time.time() < at:
+    pass
+try:
+    with locked(folder):
+        began = time.time()
+        time.sleep(0.4)
+        print(json.dumps({"folder": folder, "held": [began, time.time()]}))
+except ValueError as error:
+    print(json.dumps({"folder": folder, "refused": str(error)}))
+"""
+
+
+@pytest.mark.parametrize("stale", [False, True], ids=["fresh", "over-a-stale-lock"])
+def test_locks_taken_at_the_same_instant_on_one_tree_never_overlap(stale, tmp_path):
+    folders = ["X", "X/a", "X", "X/a/b", "X", "X/a"]
+    (tmp_path / "X").mkdir()
+    if stale:  # a lock of a dead process: several commands take it over at once
+        dead = subprocess.Popen([sys.executable, "-c", "pass"])
+        dead.wait()
+        _foreign_lock(tmp_path / "X", dead.pid)
+    at = time.time() + 3.0  # every process is past its imports by then
+    processes = [subprocess.Popen([sys.executable, "-c", _LOCKER, f, str(at)], cwd=tmp_path,
+                                  env=hostile.environment(), stdout=subprocess.PIPE, text=True)
+                 for f in folders]
+    results = [json.loads(p.communicate(timeout=60)[0]) for p in processes]
+    held = sorted(r["held"] for r in results if "held" in r)
+    assert held, results
+    for (_, end), (begin, _) in zip(held, held[1:]):
+        assert begin >= end, f"two commands held the tree at once: {results}"
+    assert all("in use" in r["refused"] for r in results if "refused" in r), results
+    assert leftovers(tmp_path) == [] and not list(tmp_path.rglob(".mrcal.lock*"))

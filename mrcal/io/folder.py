@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 from mrcal.errors import ConfigError
+from mrcal.io import interrupts
 
 MANIFEST = "manifest.json"
 LOCK = ".mrcal.lock"
@@ -223,11 +224,11 @@ def _owner(path):
     try:
         owner = json.loads(text)
     except ValueError:
-        try:
-            return {"pid": int(text.split()[0])}
-        except (ValueError, IndexError):
-            return None
-    return owner if isinstance(owner, dict) and isinstance(owner.get("pid"), int) else None
+        return None
+    if isinstance(owner, int) and not isinstance(owner, bool):
+        owner = {"pid": owner}
+    pid = owner.get("pid") if isinstance(owner, dict) else None
+    return owner if isinstance(pid, int) and not isinstance(pid, bool) else None
 
 
 def _is_mrcal(pid):
@@ -266,20 +267,61 @@ def _describe(owner, path):
     return f"pid {owner['pid']}{where}, lock {path}"
 
 
-def _take(path, me):
-    """Create the lock file ``path`` for ``me``; a stale one is taken over."""
-    for _ in range(3):
+def _create(path, text):
+    """Create the file ``path`` holding ``text`` whole, only if it does not exist (a hard link
+    of a complete temporary file: no reader ever sees a half-written lock). False if it
+    exists."""
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.{time.monotonic_ns()}.tmp")
+    tmp.write_text(text)
+    try:
+        os.link(tmp, path)
+        return True
+    except FileExistsError:
+        return False
+    except OSError:  # a file system without hard links: exclusive creation, then the text
         try:
             fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
         except FileExistsError:
-            owner = _owner(path)
-            if _live(owner) and owner["pid"] != me["pid"]:
-                return owner
-            path.unlink(missing_ok=True)  # stale: its owner is gone
-            continue
+            return False
         with os.fdopen(fd, "w") as handle:
-            handle.write(json.dumps(me) + "\n")
-        return None
+            handle.write(text)
+        return True
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+TAKEOVER_STALE_S = 10.0  # a takeover takes milliseconds; an older guard was left by a crash
+
+
+def _remove_stale(path, stale):
+    """Remove the stale lock ``path`` if it still holds ``stale``; one process at a time (a
+    guard file), so that two commands finding the same stale lock cannot remove each other's
+    fresh one."""
+    guard = path.with_name(path.name + ".takeover")
+    if not _create(guard, f"{os.getpid()}\n"):
+        with contextlib.suppress(OSError):
+            if time.time() - guard.stat().st_mtime > TAKEOVER_STALE_S:
+                guard.unlink()
+        return
+    try:
+        if _owner(path) == stale or (stale is None and _owner(path) is None):
+            path.unlink(missing_ok=True)
+    finally:
+        guard.unlink(missing_ok=True)
+
+
+def _take(path, me):
+    """Create the lock file ``path`` for ``me``; a stale one is taken over. Returns None, or
+    the live owner that holds it."""
+    text = json.dumps(me) + "\n"
+    for _ in range(100):
+        if _create(path, text):
+            return None
+        owner = _owner(path)
+        if _live(owner) and owner["pid"] != me["pid"]:
+            return owner
+        _remove_stale(path, owner)
+        time.sleep(0.01)
     raise ConfigError(f"--out {path.parent}: cannot take the lock {path}")
 
 
@@ -298,20 +340,23 @@ def locked(folder):
     """Hold the lock of the tree ``folder`` for one run; a live owner of a lock in the folder,
     a parent or a child is an input error naming its pid."""
     folder = Path(folder).absolute()
+    folder.mkdir(parents=True, exist_ok=True)
     path = folder / LOCK
-    me = _me()
-    owner, where = _take(path, me), path
-    if owner is None:
-        for other in _other_locks(folder, path):
-            theirs = _owner(other)
-            if _live(theirs) and theirs["pid"] != me["pid"] and _older(theirs, me):
-                owner, where = theirs, other
-                path.unlink(missing_ok=True)
-                break
-    if owner is not None:
-        raise ConfigError(f"--out {folder}: in use by another mrcal run "
-                          f"({_describe(owner, where)}); wait for it or choose another --out")
+    me, taken = _me(), False
     try:
+        with interrupts.deferred():  # a lock is taken whole or not at all
+            owner, where = _take(path, me), path
+            taken = owner is None
+            for other in _other_locks(folder, path) if taken else ():
+                theirs = _owner(other)
+                if _live(theirs) and theirs["pid"] != me["pid"] and _older(theirs, me):
+                    owner, where = theirs, other
+                    break
+        if owner is not None:
+            raise ConfigError(f"--out {folder}: in use by another mrcal run "
+                              f"({_describe(owner, where)}); wait for it or choose another "
+                              "--out")
         yield
     finally:
-        (folder / LOCK).unlink(missing_ok=True)
+        if taken:
+            path.unlink(missing_ok=True)
