@@ -104,9 +104,25 @@ def _checked(function, **checks):
 
 calibrate = _checked(_calibrate.calibrate, study=_STUDY, options=_kind(CalibrateOptions))
 campbell = _checked(_campbell.campbell, study=_STUDY)
-compare = _checked(_compare.compare, calibration=_kind(
-    Calibration, dict, str, os.PathLike, hint=" (a Calibration, its record or its file)"))
-mesh = _checked(_mesh.mesh, study=_STUDY, options=_kind(MeshOptions))
+def _calibration(name, value):
+    """A Calibration, a calibration record (checked as a calibration.json is) or its path."""
+    from mrcal.calibration.record import check_record
+
+    _kind(Calibration, dict, str, os.PathLike,
+          hint=" (a Calibration, its record or its file)")(name, value)
+    if isinstance(value, dict):
+        check_record(value, option=name)
+    return value
+
+
+def _mesh_options(name, value):
+    _kind(MeshOptions)(name, value)
+    _kind(int, float, hint=" (m)")(f"{name}.eccentricity", value.eccentricity)
+    return value
+
+
+compare = _checked(_compare.compare, calibration=_calibration)
+mesh = _checked(_mesh.mesh, study=_STUDY, options=_mesh_options)
 simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
                     options=_kind(SimulateOptions))
 run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
@@ -121,6 +137,7 @@ def _objective(name, value):
     return value
 
 
+default_space = _checked(default_space, study=_STUDY)
 optimize = _checked(_optimize.optimize, objective=_objective,
                     executor=_kind(LocalExecutor, DaskExecutor), options=_kind(OptimizeOptions))
 

@@ -150,7 +150,6 @@ def warn_outside_film_range(record, clearance, key="damper.clearance"):
 def load_calibration(path):
     """The checked content of the calibration.json at ``path`` (a dict), else ConfigError."""
     from dynamics import DynamicsError, InductionLaw
-    from dynamics.film.law import PaperLaw
 
     path = Path(path)
     text = read_small_text(path, OPTION, MAX_BYTES)
@@ -160,16 +159,38 @@ def load_calibration(path):
         raise ConfigError(f"{OPTION}: {path} is not JSON: {error}") from None
     if not isinstance(record, dict):
         raise ConfigError(f"{OPTION}: {path} must hold a JSON object with X1 and X2")
-    _check_optional(record)
-    _check_film_range(record)
-    if "tabulated_law" in record:
-        _check_tabulated(record["tabulated_law"])
+    check_record(record)
     try:
-        PaperLaw.from_json(path)  # X1, X2 are checked beside a table too (its linear fit)
         InductionLaw.from_json(path)
     except DynamicsError as error:
         raise ConfigError(f"{OPTION}: {error.message}") from None
     return record
+
+
+def check_record(record, option=OPTION):
+    """Every field of a calibration record (the content of a calibration.json) that mrcal
+    reads: X1, X2 (beside a table too: its linear fit), the optional tables and the tabulated
+    law; ConfigError naming ``option`` and the field."""
+    from dynamics import DynamicsError
+    from dynamics.film.law import PaperLaw
+
+    if not isinstance(record, dict):
+        raise ConfigError(f"{option}: a calibration record is a JSON object with X1 and X2, "
+                          f"got {type(record).__name__}")
+    for name in ("X1", "X2"):
+        if name not in record:
+            raise ConfigError(f"{option}: '{name}' is missing")
+        if not _is_number(record[name]):
+            raise ConfigError(f"{option}: '{name}' must be a finite number, got "
+                              f"{record[name]!r}")
+    try:
+        PaperLaw(X1=float(record["X1"]), X2=float(record["X2"]))
+    except DynamicsError as error:
+        raise ConfigError(f"{option}: {error.message}") from None
+    _check_optional(record)
+    _check_film_range(record)
+    if "tabulated_law" in record:
+        _check_tabulated(record["tabulated_law"])
 
 
 def load_law(path):

@@ -250,6 +250,9 @@ class Study:
     @classmethod
     def from_toml(cls, path):
         """The defaults with the TOML study file ``path`` layered on top (as ``--config``)."""
+        if not isinstance(path, (str, Path)) and not hasattr(path, "__fspath__"):
+            raise ArgumentError(f"path: expected the path of a TOML study file, got "
+                                f"{type(path).__name__} {_short(path)}")
         return cls.resolve(config_file=path)
 
     def with_values(self, values):

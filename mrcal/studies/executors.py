@@ -15,6 +15,7 @@ import concurrent.futures
 import contextlib
 import logging
 import multiprocessing
+import numbers
 import os
 import re
 import socket
@@ -23,6 +24,15 @@ from mrcal.errors import ConfigError
 from mrcal.io import interrupts
 
 DASK_MISSING = "--executor dask needs the optional extra: pip install 'mrcal-sfd[dask]'"
+
+
+def positive_integer(value, name, low=1):
+    """``value`` as an int (numpy integers accepted, booleans and floats not), at least
+    ``low``; else ConfigError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+        raise ConfigError(f"{name}: expected {'a positive' if low == 1 else 'a non-negative'} "
+                          f"integer, got {value!r}")
+    return int(value)
 
 
 def _worker_init(level):
@@ -46,10 +56,8 @@ class LocalExecutor:
     name = "local"
 
     def __init__(self, workers=None):
-        workers = (os.cpu_count() or 1) if workers is None else workers
-        if not isinstance(workers, int) or workers < 1:
-            raise ConfigError(f"--workers: expected a positive integer, got {workers!r}")
-        self.workers = workers
+        self.workers = (os.cpu_count() or 1) if workers is None else positive_integer(
+            workers, "--workers")
         self._pool = self._session = None
 
     def __repr__(self):
@@ -114,7 +122,8 @@ class DaskExecutor:
 
     def __init__(self, address=None, workers=None, processes=True, retries=2):
         self.address = address
-        self.workers = (os.cpu_count() or 1) if workers is None else workers
+        self.workers = (os.cpu_count() or 1) if workers is None else positive_integer(
+            workers, "--workers")
         self.processes = processes
         self.retries = retries
         self._client = self._cluster = None
@@ -230,8 +239,8 @@ def probe_scheduler(text):
 
 def executor_from(kind, workers=None, scheduler=None):
     """The executor of the command-line options ``--executor``, ``--workers``, ``--scheduler``."""
-    if workers is not None and (not isinstance(workers, int) or workers < 1):
-        raise ConfigError(f"--workers: expected a positive integer, got {workers!r}")
+    if workers is not None:
+        positive_integer(workers, "--workers")
     if kind == "local":
         if scheduler is not None:
             raise ConfigError("--scheduler: only with --executor dask")

@@ -238,6 +238,21 @@ class ScheduleObjective:
     amplitude_scale_m: float = 1.0e-4
     penalty: float = 10.0
 
+    def __post_init__(self):
+        from dynamics import InductionLaw
+        from mrcal.config.study import Study
+
+        for name, kind in (("base", Study), ("space", ScheduleSpace),
+                           ("law", (InductionLaw, type(None)))):
+            if not isinstance(getattr(self, name), kind):
+                raise ConfigError(f"{name}: expected {getattr(kind, '__name__', 'InductionLaw')}"
+                                  f", got {type(getattr(self, name)).__name__}")
+        for name in ("force_cap_N", "amplitude_scale_m", "penalty"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                    not value > 0 or math.isnan(value):
+                raise ConfigError(f"{name}: expected a positive number, got {value!r}")
+
     @property
     def names(self):
         return self.space.names
@@ -312,14 +327,13 @@ class OptimizeOptions:
     tol: float = 1e-3
 
     def __post_init__(self):
+        from mrcal.studies.executors import positive_integer
+
         for name in ("popsize", "maxiter"):
-            value = getattr(self, name)
-            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
-                raise ConfigError(f"--{name}: expected a positive integer, got {value!r}")
-        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or self.seed < 0:
-            raise ConfigError(f"--seed: expected a non-negative integer, got {self.seed!r}")
-        if not (isinstance(self.tol, (int, float)) and math.isfinite(self.tol)
-                and self.tol > 0):
+            object.__setattr__(self, name, positive_integer(getattr(self, name), f"--{name}"))
+        object.__setattr__(self, "seed", positive_integer(self.seed, "--seed", low=0))
+        if isinstance(self.tol, bool) or not isinstance(self.tol, (int, float)) or \
+                not (math.isfinite(self.tol) and self.tol > 0):
             raise ConfigError(f"tol: expected a positive number, got {self.tol!r}")
 
     def evaluations(self, variables):
