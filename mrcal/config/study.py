@@ -44,6 +44,9 @@ class Param:
         Allowed values of a text parameter.
     empty : bool
         A list parameter that may be empty (e.g. an optional table; its default is then []).
+    maximum : float, optional
+        Largest value of a dimensionless number (a value with a unit is bounded by
+        :data:`mrcal.config.units.SANE_MAGNITUDE` of its dimension).
     """
 
     default: object
@@ -53,6 +56,7 @@ class Param:
     check: str | None = None
     choices: tuple | None = None
     empty: bool = False
+    maximum: float | None = None
 
     def __post_init__(self):
         if self.unit is not None and self.unit not in units.UNITS:
@@ -136,6 +140,8 @@ def _check_number(where, value, param):
         raise ConfigError(f"{where}: must be positive, got {value!r}")
     if param.check == "nonnegative" and not number >= 0:
         raise ConfigError(f"{where}: must be zero or positive, got {value!r}")
+    if param.maximum is not None and number > param.maximum:
+        raise ConfigError(f"{where}: must be at most {param.maximum:g}, got {value!r}")
 
 
 def _to_si(where, value, param, token):

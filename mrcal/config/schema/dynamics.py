@@ -208,7 +208,7 @@ SECTIONS = {
                        "integrated exactly through stick and slip: docs/theory.md §8)",
                        source="choice", choices=tuple(RHEOLOGIES)),
         "kappa": Param(example.KAPPA.value, None, example.KAPPA.reason, source="choice",
-                       check="positive"),
+                       check="positive", maximum=1e9),  # beyond, the core is rigid anyway
         "X1": Param(PAPER_X1, "A_per_T", "induction law B = I / (X1 + X2 h): steel-path constant "
                     "(paper's fit); replaced by --calibration FILE", source="paper",
                     check="positive"),
@@ -282,7 +282,7 @@ SECTIONS = {
                         "BDF when the film stiffens), Radau, BDF, or the explicit RK45, DOP853",
                         source="choice", choices=("LSODA", "Radau", "BDF", "RK45", "DOP853")),
         "rtol": Param(example.RTOL.value, None, example.RTOL.reason, source="choice",
-                      check="positive"),
+                      check="positive", maximum=0.1),  # above 10 %, no digit is kept
         "atol": Param(from_si(example.ATOL.value, "um"), "um", example.ATOL.reason,
                       source="choice", check="positive"),
         "record_interval": Param(from_si(example.RECORD.value, "ms"), "ms",

@@ -59,7 +59,8 @@ _GEOMETRY = {
         "from a 2/3/4 mm scan as the value nearest the paper's X1",
         check="positive"),
     "turns": Param(
-        DEFAULT_SECTION.turns, None, "turns per coil", source="paper", check="positive"),
+        DEFAULT_SECTION.turns, None, "turns per coil", source="paper", check="positive",
+        maximum=1e6),
     "wire_diameter": Param(
         _mm("wire_diameter"), "mm", "copper wire diameter (checked against the coil area)",
         source="paper", check="positive"),
@@ -77,18 +78,21 @@ _GEOMETRY = {
 # Built-in names of fem.BH_CURVES offered per material (fem is not imported by the schema: it
 # loads scikit-fem; tests/test_nonlinear_calibration.py checks these names exist there).
 STEEL_CURVES = ("paper_steel_saturating", "aisi_1010")
+MAX_MU_R = 1e6  # a sanity bound: mu-metal, the most permeable alloy, reaches a few 10^5
 FLUID_CURVES = ("lord_mrf_132dg",)
 
 _MATERIALS = {
     "mu_r_steel": Param(2000.0, None, "relative permeability of the steel parts (rings, casings, "
                         "spring, bearing, shaft); linear, no saturation", source="paper",
-                        check="positive"),
+                        check="positive", maximum=MAX_MU_R),
     "mu_r_mr_fluid": Param(5.0, None, "relative permeability of the MR fluid", source="paper",
-                           check="positive"),
+                           check="positive", maximum=MAX_MU_R),
     "mu_r_aluminium": Param(1.0, None, "relative permeability of the aluminium sleeve (paper: "
-                            "all other parts 1)", source="paper", check="positive"),
+                            "all other parts 1)", source="paper", check="positive",
+                            maximum=MAX_MU_R),
     "mu_r_copper": Param(1.0, None, "relative permeability of the coils (paper: all other "
-                         "parts 1)", source="paper", check="positive"),
+                         "parts 1)", source="paper", check="positive",
+                         maximum=MAX_MU_R),
     "model": Param("linear", None, "linear: the paper's constant mu_r (the reproduction); "
                    "nonlinear: saturating B-H curves for the steel and the MR fluid (aluminium, "
                    "copper and air stay linear), solved by Newton's method at every current",
@@ -124,7 +128,7 @@ _MESH = {
     "film_layers": Param(4, None, "minimum element layers across each film, at any eccentricity",
                          source="choice", check="positive"),
     "growth": Param(1.3, None, "size ratio of neighbouring cells in the air margin",
-                    source="choice", check="positive"),
+                    source="choice", check="positive", maximum=10.0),
 }
 
 _SWEEP = {
