@@ -34,9 +34,6 @@ class UsageError(Exception):
     """A malformed command line (argparse's error), reported on one line."""
 
 
-from mrcal.io.interrupts import Terminated  # noqa: E402  (SIGTERM, raised like Ctrl-C)
-
-
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
         raise UsageError(f"{message} (see '{self.prog} --help')")
@@ -250,7 +247,7 @@ def main(argv=None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt as stop:
         print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
-        return 143 if isinstance(stop, Terminated) else 130
+        return 143 if isinstance(stop, interrupts.Terminated) else 130
     except Exception as error:
         if _interrupted_import(error) or interrupts.received():
             print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
