@@ -1461,3 +1461,19 @@ def test_locks_taken_at_the_same_instant_on_one_tree_never_overlap(stale, tmp_pa
         assert begin >= end, f"two commands held the tree at once: {results}"
     assert all("in use" in r["refused"] for r in results if "refused" in r), results
     assert leftovers(tmp_path) == [] and not list(tmp_path.rglob(".mrcal.lock*"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay_s", [1.0, 4.0, 8.0, 12.0])
+def test_a_signal_ends_a_dask_study_and_its_local_cluster(delay_s, tmp_path):
+    pytest.importorskip("dask.distributed")
+    (tmp_path / "study.toml").write_text(STUDY_TOML)
+    process = start(("study", "study.toml", "-q", "--executor", "dask", "--workers", "2",
+                     "--out", "out"), tmp_path)
+    time.sleep(delay_s)
+    interrupt(process, signal.SIGINT)
+    outcome = finish(process, timeout=60)
+    _assert_interrupted(outcome, signal.SIGINT)
+    time.sleep(2.0)  # the cluster's processes are closed with a bounded timeout
+    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True)
+    assert children.stdout.strip() == "", "Dask worker processes left running"
