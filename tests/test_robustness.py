@@ -1238,6 +1238,20 @@ def _assert_interrupted(outcome, sig):
     assert len(outcome.err_lines) <= 1, outcome.describe()
 
 
+def _processes_in(folder):
+    """Pids of the processes whose working folder is ``folder``: a command's pool workers
+    (orphans too, which pgrep -P no longer finds once their parent exited)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if Path(os.readlink(entry / "cwd")) == Path(folder):
+                    found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
 def _signal_at(command, delay_s, sig, tmp_path):
     (tmp_path / "study.toml").write_text(STUDY_TOML)
     process = start(INTERRUPTED[command], tmp_path)
@@ -1246,8 +1260,7 @@ def _signal_at(command, delay_s, sig, tmp_path):
     outcome = finish(process, timeout=60)
     _assert_interrupted(outcome, sig)
     assert leftovers(tmp_path) == []
-    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True)
-    assert children.stdout.strip() == "", "pool workers left running"
+    assert _wait_for(lambda: not _processes_in(tmp_path), 5), "pool workers left running"
     return outcome
 
 
@@ -1307,8 +1320,7 @@ def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, 
     # leaves room for a loaded machine
     assert outcome.after_signal_s < 5.0, outcome.describe()
     assert leftovers(tmp_path) == []
-    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True)
-    assert children.stdout.strip() == "", "pool workers left running"
+    assert _wait_for(lambda: not _processes_in(tmp_path), 5), "pool workers left running"
 
 
 @pytest.mark.slow
@@ -1474,6 +1486,5 @@ def test_a_signal_ends_a_dask_study_and_its_local_cluster(delay_s, tmp_path):
     interrupt(process, signal.SIGINT)
     outcome = finish(process, timeout=60)
     _assert_interrupted(outcome, signal.SIGINT)
-    time.sleep(2.0)  # the cluster's processes are closed with a bounded timeout
-    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True)
-    assert children.stdout.strip() == "", "Dask worker processes left running"
+    # the cluster's processes are closed with a bounded timeout (5 s each)
+    assert _wait_for(lambda: not _processes_in(tmp_path), 15), "Dask workers left running"
