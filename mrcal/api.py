@@ -23,7 +23,7 @@ import inspect
 import os
 
 from mrcal.config import Study
-from mrcal.errors import ArgumentError, ConfigError
+from mrcal.errors import ArgumentError, ConfigError, short_repr
 from mrcal.stages import calibrate as _calibrate, campbell as _campbell, compare as _compare
 from mrcal.stages import mesh as _mesh, run as _run, simulate as _simulate
 from mrcal.stages.calibrate import CalibrateOptions, Calibration
@@ -44,30 +44,27 @@ from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeO
 # validation as the command line (Study.with_values, mrcal.config.schema.validate).
 
 
-def _name(kinds):
-    return " or ".join("None" if k is type(None) else k.__name__ for k in kinds)
-
-
 def _kind(*kinds, hint=""):
     """A check that the argument is an instance of one of ``kinds``."""
+    names = " or ".join("None" if k is type(None) else k.__name__ for k in kinds)
+
     def check(name, value):
         if not isinstance(value, kinds):
-            raise ArgumentError(f"{name}: expected {_name(kinds)}{hint}, got "
-                                f"{type(value).__name__} {_short(value)}")
+            raise ArgumentError(f"{name}: expected {names}{hint}, got "
+                                f"{type(value).__name__} {short_repr(value)}")
         return value
     return check
 
 
-def _short(value, limit=60):
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+_STUDY = _kind(Study, hint=" (e.g. mrcal.Study.default() or mrcal.Study.from_toml(path))")
+_EXECUTOR = _kind(LocalExecutor, DaskExecutor)
 
 
 def _folder(name, value):
     """A folder argument: a non-empty str or path-like."""
     if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
         raise ArgumentError(f"{name}: expected the path of a folder (str or pathlib.Path), "
-                            f"got {_short(value)}")
+                            f"got {short_repr(value)}")
     return value
 
 
@@ -81,7 +78,29 @@ def _law(name, value):
                                                                                       value)
 
 
-_STUDY = _kind(Study, hint=" (e.g. mrcal.Study.default() or mrcal.Study.from_toml(path))")
+def _calibration(name, value):
+    """A Calibration, a calibration record (checked as a calibration.json is) or its path."""
+    from mrcal.calibration.record import check_record
+
+    _kind(Calibration, dict, str, os.PathLike,
+          hint=" (a Calibration, its record or its file)")(name, value)
+    if isinstance(value, dict):
+        check_record(value, option=name)
+    return value
+
+
+def _mesh_options(name, value):
+    _kind(MeshOptions)(name, value)
+    _kind(int, float, hint=" (m)")(f"{name}.eccentricity", value.eccentricity)
+    return value
+
+
+def _objective(name, value):
+    """An objective of :func:`optimize`: a callable with ``names`` and ``bounds``."""
+    if not callable(value) or not all(hasattr(value, a) for a in ("names", "bounds")):
+        raise ArgumentError(f"{name}: expected a callable with names and bounds (e.g. "
+                            f"mrcal.ScheduleObjective), got {type(value).__name__}")
+    return value
 
 
 def _checked(function, **checks):
@@ -104,23 +123,6 @@ def _checked(function, **checks):
 
 calibrate = _checked(_calibrate.calibrate, study=_STUDY, options=_kind(CalibrateOptions))
 campbell = _checked(_campbell.campbell, study=_STUDY)
-def _calibration(name, value):
-    """A Calibration, a calibration record (checked as a calibration.json is) or its path."""
-    from mrcal.calibration.record import check_record
-
-    _kind(Calibration, dict, str, os.PathLike,
-          hint=" (a Calibration, its record or its file)")(name, value)
-    if isinstance(value, dict):
-        check_record(value, option=name)
-    return value
-
-
-def _mesh_options(name, value):
-    _kind(MeshOptions)(name, value)
-    _kind(int, float, hint=" (m)")(f"{name}.eccentricity", value.eccentricity)
-    return value
-
-
 compare = _checked(_compare.compare, calibration=_calibration)
 mesh = _checked(_mesh.mesh, study=_STUDY, options=_mesh_options)
 simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
@@ -128,18 +130,10 @@ simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
 run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
 parse_study_file = _checked(_studies.parse_study_file, path=_kind(str, os.PathLike))
 run_study = _checked(_studies.run_study, spec=_kind(StudySpec), out=_folder,
-                     executor=_kind(LocalExecutor, DaskExecutor), options=_kind(StudyOptions))
-def _objective(name, value):
-    """An objective of :func:`optimize`: a callable with ``names`` and ``bounds``."""
-    if not callable(value) or not all(hasattr(value, a) for a in ("names", "bounds")):
-        raise ArgumentError(f"{name}: expected a callable with names and bounds (e.g. "
-                            f"mrcal.ScheduleObjective), got {type(value).__name__}")
-    return value
-
-
+                     executor=_EXECUTOR, options=_kind(StudyOptions))
 default_space = _checked(default_space, study=_STUDY)
-optimize = _checked(_optimize.optimize, objective=_objective,
-                    executor=_kind(LocalExecutor, DaskExecutor), options=_kind(OptimizeOptions))
+optimize = _checked(_optimize.optimize, objective=_objective, executor=_EXECUTOR,
+                    options=_kind(OptimizeOptions))
 
 __all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult", "Comparison",
            "ConfigError", "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions",

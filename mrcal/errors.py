@@ -12,3 +12,9 @@ class ArgumentError(ConfigError, TypeError):
     """A library function called with an argument of the wrong kind (a ``str`` where a
     :class:`mrcal.Study` belongs, the options of another stage): both a ValueError and a
     TypeError, and its one-line message starts with the argument's name."""
+
+
+def short_repr(value, limit=60):
+    """``repr(value)`` cut to ``limit`` characters, for a one-line message."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -1124,6 +1124,16 @@ def _api_misuse():
         "LocalExecutor(0)": (lambda: mrcal.LocalExecutor(0), "--workers"),
         "OptimizeOptions(popsize=np.int64(0))": (lambda: mrcal.OptimizeOptions(popsize=0),
                                                  "popsize"),
+        "compare({})": (lambda: mrcal.compare({}), "X1"),
+        "compare({X1: text})": (lambda: mrcal.compare({"X1": "a", "X2": 3.0}), "X1"),
+        "Study.from_toml(None)": (lambda: mrcal.Study.from_toml(None), "path"),
+        "default_space(None)": (lambda: mrcal.default_space(None), "study"),
+        "ScheduleObjective(None, None)": (lambda: mrcal.ScheduleObjective(None, None), "base"),
+        "mesh(S, MeshOptions(eccentricity='a'))": (lambda: mrcal.mesh(
+            study, mrcal.MeshOptions(eccentricity="a")), "eccentricity"),
+        "LocalExecutor(np.int64(2)) accepted": (lambda: mrcal.LocalExecutor(np.int64(2)), None),
+        "OptimizeOptions(popsize=np.int64(3)) accepted": (
+            lambda: mrcal.OptimizeOptions(popsize=np.int64(3)), None),
         "with_values np.int64 accepted": (lambda: study.with_values(
             {"rotor.mass_kg": np.int64(25), "current.high_A": np.float32(1.5)}), None),
     }
@@ -1131,10 +1141,13 @@ def _api_misuse():
 
 @pytest.mark.parametrize("name", list(_api_misuse()))
 def test_api_misuse_raises_a_value_or_type_error_naming_the_argument(name):
+    import mrcal
+
     call, word = _api_misuse()[name]
     if word is None:  # accepted like the plain Python number
-        study = call()
-        assert study.si("rotor")["mass"] == 25.0
+        result = call()
+        if isinstance(result, mrcal.Study):
+            assert result.si("rotor")["mass"] == 25.0
         return
     with pytest.raises((ValueError, TypeError)) as raised:
         call()

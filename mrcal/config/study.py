@@ -18,7 +18,7 @@ from pathlib import Path
 from collections.abc import Mapping
 
 from mrcal.config import units
-from mrcal.errors import ArgumentError, ConfigError
+from mrcal.errors import ArgumentError, ConfigError, short_repr
 
 SOURCES = ("paper", "assumed", "choice")
 CHECKS = (None, "positive", "nonnegative")
@@ -258,7 +258,7 @@ class Study:
         """The defaults with the TOML study file ``path`` layered on top (as ``--config``)."""
         if not isinstance(path, (str, Path)) and not hasattr(path, "__fspath__"):
             raise ArgumentError(f"path: expected the path of a TOML study file, got "
-                                f"{type(path).__name__} {_short(path)}")
+                                f"{type(path).__name__} {short_repr(path)}")
         return cls.resolve(config_file=path)
 
     def with_values(self, values):
@@ -277,12 +277,12 @@ class Study:
 
         if not isinstance(values, Mapping):
             raise ArgumentError(f"values: expected a dict such as {{'rotor.mass_kg': 25}}, got "
-                                f"{type(values).__name__} {_short(values)}")
+                                f"{type(values).__name__} {short_repr(values)}")
         table = {}
         for dotted, value in values.items():
             if not isinstance(dotted, str):
                 raise ArgumentError(f"values: a key must be text such as 'rotor.mass_kg', got "
-                                    f"{type(dotted).__name__} {_short(dotted)}")
+                                    f"{type(dotted).__name__} {short_repr(dotted)}")
             section, dot, key = dotted.partition(".")
             if not dot or not section or not key:
                 raise ConfigError(f"{dotted}: expected a key of the form section.key_unit")
@@ -422,11 +422,6 @@ def _warn_other_unit(given, section, name, key, origin):
             "%s.%s given twice in different units: %s.%s in %s, then %s.%s in %s; the "
             "last one is used", section, name, section, earlier[0], earlier[1], section, key,
             origin)
-
-
-def _short(value, limit=60):
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _plain(value):
