@@ -142,9 +142,9 @@ def result_folder(folder, nested=True, folders=()):
 
     ``nested=False`` keeps the nested saves of the previous run (``mrcal run`` decides itself
     which stage folders it reuses); ``folders`` names the sub-folders the save makes, checked
-    before anything is written. A save that fails (an output name taken by a folder, a full
-    disk) removes what it wrote before the error is raised; an interrupted one keeps its whole
-    files, for --resume."""
+    before anything is written. A save that cannot write (an output name taken by a folder, a
+    full disk) removes what it wrote before the error is raised; an interrupted one keeps its
+    whole files, for --resume."""
     from mrcal.io.output import write_json
 
     folder = checked_folder(folder)
@@ -155,7 +155,7 @@ def result_folder(folder, nested=True, folders=()):
     _recorders.append(manifest)
     try:
         yield folder
-    except Exception:
+    except (OSError, ConfigError):  # a refused target, a full disk: not a stopped computation
         for path in manifest.files.values():
             if path.is_file() and not path.is_symlink():
                 path.unlink()
