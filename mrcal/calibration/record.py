@@ -186,7 +186,7 @@ def check_record(record, option=OPTION):
     try:
         PaperLaw(X1=float(record["X1"]), X2=float(record["X2"]))
     except DynamicsError as error:
-        raise ConfigError(f"{option}: {error.message}") from None
+        raise ConfigError(f"{option}: '{error.field}' {error.message}") from None
     _check_optional(record)
     _check_film_range(record)
     if "tabulated_law" in record:
