@@ -2,7 +2,11 @@
 
 The file is checked before anything is computed or written: a regular file of bounded size (a
 FIFO or a device is never opened), UTF-8 JSON, an object whose X1, X2 the run-up loader accepts
-(dynamics.InductionLaw.from_json), and whose optional tables have the types mrcal writes.
+(dynamics.InductionLaw.from_json), whose optional tables have the types mrcal writes, and whose
+tabulated law (a nonlinear calibration) is checked field by field: JSON numbers only (no text,
+booleans or null), the shapes of the table, finite values within physical ranges, and the
+monotonicity the law needs. X1, X2 are checked beside a table too. The interpolant itself is
+dynamics.film.law's; this module only refuses what it should never be given.
 """
 
 import json
