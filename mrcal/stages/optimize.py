@@ -105,8 +105,9 @@ def check(study, command):
     """The bounds, and the schedule of the study at both corners of them."""
     from mrcal.studies.optimize import default_space
 
-    from mrcal.studies.spec import WALL_PER_SIMULATED_S
+    from mrcal.studies.spec import WALL_PER_SIMULATED_S, warn_linear_law
 
+    warn_linear_law(study, command.calibration, "--calibration")
     space = default_space(study, command.ramp, command.bounds)
     if command.force_cap_N is None and space.x_of(space.fixed) is None:
         outside = [f"{n} = {getattr(space.fixed, n):g}" for n, (lo, hi) in space.bounds.items()

@@ -24,6 +24,7 @@ anything runs, so a bad key or value is one :class:`~mrcal.errors.ConfigError` n
 
 import dataclasses
 import itertools
+import logging
 import math
 from pathlib import Path
 
@@ -417,8 +418,18 @@ def parse_study_file(path, overrides=(), quick=False, max_points=None):
 FEM_ONLY_SECTIONS = ("geometry", "materials", "mesh", "sweep")
 
 
+def warn_linear_law(study, source, where):
+    """One line when the configuration asks for nonlinear magnetics but the law of ``source``
+    is the [damper] X1, X2 (the linear law of the paper's form)."""
+    if isinstance(source, ConfiguredLaw) and study.si("materials")["model"] != "linear":
+        logging.getLogger("mrcal").warning(
+            '%s = "config": the law is damper.X1, X2 (linear), although materials.model = '
+            'nonlinear; use "fem" or a calibration.json of a nonlinear calibration', where)
+
+
 def _check_calibration_keys(spec):
     """A key that only the FEM calibration reads changes nothing without the FEM."""
+    warn_linear_law(spec.base, spec.calibration, f"{spec.source} [study] calibration")
     if isinstance(spec.calibration, FemCalibration):
         return
     for key in spec.keys:
