@@ -109,6 +109,20 @@ def interrupt(process, sig=signal.SIGINT):
         process.send_signal(sig)
 
 
+def processes_in(folder):
+    """Pids of the processes whose working folder is ``folder``: a command's pool workers
+    (orphans too, which pgrep -P no longer finds once their parent exited)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if Path(os.readlink(entry / "cwd")) == Path(folder):
+                    found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
 # ---------------------------------------------------------------- folder state
 
 def snapshot(folder):

@@ -26,10 +26,10 @@ from pathlib import Path
 
 import pytest
 
-import hostile
 
-from hostile import (Case, changes, finish, interrupt, leftovers, mrcal, old_result, run_batch,
-                     selected_cases, snapshot, start, tracebacks)
+from hostile import (Case, changes, environment, finish, interrupt, leftovers, mrcal,
+                     old_result, processes_in, run_batch, selected_cases, snapshot, start,
+                     tracebacks)
 
 # a quick run that passes the forward critical speed (198 rad/s) with one case in about 5 s:
 # the ramp 1.2 s and end 1.6 s are scaled by 0.25 under --quick (a 0.3 s ramp, 0.4 s run)
@@ -1251,20 +1251,6 @@ def _assert_interrupted(outcome, sig):
     assert len(outcome.err_lines) <= 1, outcome.describe()
 
 
-def _processes_in(folder):
-    """Pids of the processes whose working folder is ``folder``: a command's pool workers
-    (orphans too, which pgrep -P no longer finds once their parent exited)."""
-    found = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                if Path(os.readlink(entry / "cwd")) == Path(folder):
-                    found.append(int(entry.name))
-            except OSError:
-                continue
-    return found
-
-
 def _signal_at(command, delay_s, sig, tmp_path):
     (tmp_path / "study.toml").write_text(STUDY_TOML)
     process = start(INTERRUPTED[command], tmp_path)
@@ -1273,7 +1259,7 @@ def _signal_at(command, delay_s, sig, tmp_path):
     outcome = finish(process, timeout=60)
     _assert_interrupted(outcome, sig)
     assert leftovers(tmp_path) == []
-    assert _wait_for(lambda: not _processes_in(tmp_path), 5), "pool workers left running"
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
     return outcome
 
 
@@ -1333,7 +1319,7 @@ def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, 
     # leaves room for a loaded machine
     assert outcome.after_signal_s < 5.0, outcome.describe()
     assert leftovers(tmp_path) == []
-    assert _wait_for(lambda: not _processes_in(tmp_path), 5), "pool workers left running"
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
 
 
 @pytest.mark.slow
@@ -1477,7 +1463,7 @@ def test_locks_taken_at_the_same_instant_on_one_tree_never_overlap(stale, tmp_pa
         _foreign_lock(tmp_path / "X", dead.pid)
     at = time.time() + 3.0  # every process is past its imports by then
     processes = [subprocess.Popen([sys.executable, "-c", _LOCKER, f, str(at)], cwd=tmp_path,
-                                  env=hostile.environment(), stdout=subprocess.PIPE, text=True)
+                                  env=environment(), stdout=subprocess.PIPE, text=True)
                  for f in folders]
     results = [json.loads(p.communicate(timeout=60)[0]) for p in processes]
     held = sorted(r["held"] for r in results if "held" in r)
@@ -1500,4 +1486,4 @@ def test_a_signal_ends_a_dask_study_and_its_local_cluster(delay_s, tmp_path):
     outcome = finish(process, timeout=60)
     _assert_interrupted(outcome, signal.SIGINT)
     # the cluster's processes are closed with a bounded timeout (5 s each)
-    assert _wait_for(lambda: not _processes_in(tmp_path), 15), "Dask workers left running"
+    assert _wait_for(lambda: not processes_in(tmp_path), 15), "Dask workers left running"
