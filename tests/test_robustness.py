@@ -1184,6 +1184,7 @@ def test_a_lock_of_pid_1_of_an_older_format_is_stale(tmp_path):
     assert not (tmp_path / "out" / ".mrcal.lock").exists()
 
 
+@pytest.mark.slow
 def test_a_lock_whose_pid_started_later_is_stale(tmp_path):
     # the pid of this test's process, but a start time of another process: a reused pid
     (tmp_path / "out").mkdir()
@@ -1197,7 +1198,7 @@ def test_a_lock_whose_pid_started_later_is_stale(tmp_path):
 
 @pytest.mark.parametrize("first, second", [
     ("run", "simulate"),  # a parent busy: its child refused
-    ("simulate", "run"),  # a child busy: its parent refused
+    pytest.param("simulate", "run", marks=pytest.mark.slow),  # a child busy: its parent refused
 ], ids=["parent-then-child", "child-then-parent"])
 def test_a_busy_tree_refuses_a_parent_or_a_child(first, second, tmp_path):
     folders = {"run": "X", "simulate": "X/simulate"}
@@ -1212,6 +1213,7 @@ def test_a_busy_tree_refuses_a_parent_or_a_child(first, second, tmp_path):
     assert len(other.err_lines) == 1 and str(busy.pid) in other.err_lines[0], other.describe()
 
 
+@pytest.mark.slow
 def test_a_simultaneous_start_on_one_tree_lets_at_most_one_run(tmp_path):
     args = ("campbell", "-q", "--set", "speed.campbell_points=2001", "--set",
             "outputs.figures=false")
@@ -1305,8 +1307,9 @@ NONLINEAR_CALIBRATE = ("run", *[a for a in SHORT_RUN if a != "-q"], "--set",
                        "run")
 
 
-@pytest.mark.parametrize("delay_s, sig", [(0.05, signal.SIGINT), (1.5, signal.SIGTERM)],
-                         ids=["int-pool-start", "term-sweep"])
+@pytest.mark.parametrize("delay_s, sig", [
+    (0.05, signal.SIGINT), pytest.param(1.5, signal.SIGTERM, marks=pytest.mark.slow)],
+    ids=["int-pool-start", "term-sweep"])
 def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, tmp_path):
     # the nonlinear sweep runs its chains on a pool of two processes
     outcome, process = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig,
@@ -1453,7 +1456,8 @@ except ValueError as error:
 """
 
 
-@pytest.mark.parametrize("stale", [False, True], ids=["fresh", "over-a-stale-lock"])
+@pytest.mark.parametrize("stale", [False, pytest.param(True, marks=pytest.mark.slow)],
+                         ids=["fresh", "over-a-stale-lock"])
 def test_locks_taken_at_the_same_instant_on_one_tree_never_overlap(stale, tmp_path):
     folders = ["X", "X/a", "X", "X/a/b", "X", "X/a"]
     (tmp_path / "X").mkdir()
