@@ -272,20 +272,21 @@ def _create(path, text):
     of a complete temporary file: no reader ever sees a half-written lock). False if it
     exists."""
     tmp = path.with_name(f"{path.name}.{os.getpid()}.{time.monotonic_ns()}.tmp")
-    tmp.write_text(text)
     try:
-        os.link(tmp, path)
-        return True
-    except FileExistsError:
-        return False
-    except OSError:  # a file system without hard links: exclusive creation, then the text
+        tmp.write_text(text)  # a full disk raises here: nothing is left behind
         try:
-            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            os.link(tmp, path)
+            return True
         except FileExistsError:
             return False
-        with os.fdopen(fd, "w") as handle:
-            handle.write(text)
-        return True
+        except OSError:  # a file system without hard links: exclusive creation, then the text
+            try:
+                fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                return False
+            with os.fdopen(fd, "w") as handle:
+                handle.write(text)
+            return True
     finally:
         tmp.unlink(missing_ok=True)
 
