@@ -80,7 +80,7 @@ def _bounds(texts):
 
 def options_from(args):
     """The typed options of the parsed command line."""
-    from mrcal.studies.executors import executor_from
+    from mrcal.studies.executors import executor_from, positive_integer
     from mrcal.studies.optimize import OptimizeOptions
     from mrcal.studies.spec import calibration_source
 
@@ -92,19 +92,12 @@ def options_from(args):
         args.force_cap_N, _bounds(args.bound), bool(args.ramp),
         OptimizeOptions(popsize=args.popsize, maxiter=args.maxiter, seed=args.seed),
         executor_from(args.executor, args.workers, args.scheduler), tuple(args.argv),
-        _positive(args.max_evaluations, "--max-evaluations"))
-
-
-def _positive(value, option):
-    if value < 1:
-        raise ConfigError(f"{option}: expected a positive integer, got {value}")
-    return value
+        positive_integer(args.max_evaluations, "--max-evaluations"))
 
 
 def check(study, command):
-    """The bounds, and the schedule of the study at both corners of them."""
+    """The bounds against the configuration, its own schedule within them, and the cost."""
     from mrcal.studies.optimize import default_space
-
     from mrcal.studies.spec import WALL_PER_SIMULATED_S, warn_linear_law
 
     warn_linear_law(study, command.calibration, "--calibration")
