@@ -267,7 +267,6 @@ class ScheduleObjective:
                                       "current.cases": "controlled"})
 
     def __call__(self, x):
-        from mrcal.config.schema import validate
         from mrcal.stages.simulate import RunStopped, SimulateOptions, simulate
         from mrcal.studies.table import support_peaks
 
@@ -279,8 +278,7 @@ class ScheduleObjective:
                 "status": "infeasible", "error": "ramps overlap or low >= high",
                 "wall_time_s": time.perf_counter() - start})
         try:
-            study = self.study(x)
-            validate(study)
+            study = self.study(x)  # validated by with_values, as the command line does
             runs = simulate(study, self.law, SimulateOptions(quick=self.quick))
         except ConfigError as error:
             return Evaluation(INFEASIBLE * 2.0, {"status": "infeasible", "error": str(error),
