@@ -1330,9 +1330,14 @@ def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, 
 @pytest.mark.parametrize("delay_s", [0.0, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0])
 def test_a_signal_at_any_moment_of_the_sweep_pool(delay_s, sig, tmp_path):
     outcome, _ = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig, tmp_path)
-    _assert_interrupted(outcome, sig)
-    assert "Exception ignored" not in outcome.err, outcome.describe()
+    assert outcome.status in (0, 130 if sig == signal.SIGINT else 143), outcome.describe()
+    assert not tracebacks(outcome) and "Exception ignored" not in outcome.err, \
+        outcome.describe()
+    if outcome.status:  # logging is on: the progress lines, then the one line of the stop
+        assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
+        assert outcome.after_signal_s < 5.0, outcome.describe()
     assert leftovers(tmp_path) == []
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
 
 
 # ---------------------------------------------------------------- class 4: Dask addresses

@@ -160,7 +160,9 @@ class DaskExecutor:
 
     def __exit__(self, kind, error, trace):
         client, cluster, self._client, self._cluster = self._client, self._cluster, None, None
-        # bounded: an interrupted study must exit, whatever state the cluster is in
+        # bounded: an interrupted study must exit, whatever state the cluster is in; the
+        # workers killed on the way ("still alive after 4 s, killing") are not the user's news
+        logging.getLogger("distributed").setLevel(logging.ERROR)
         for closing in (client, cluster):
             if closing is not None:
                 with contextlib.suppress(Exception):
