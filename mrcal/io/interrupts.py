@@ -80,8 +80,9 @@ def in_worker():
 @contextlib.contextmanager
 def process_pool(workers, mp_context, **kwargs):
     """A ``concurrent.futures.ProcessPoolExecutor`` that an interrupt cannot hang: started
-    and shut down inside :func:`deferred`, its workers ignoring Ctrl-C (:func:`in_worker`, or
-    ``initializer`` which must call it), and killed, never waited on, when the body raises."""
+    inside :func:`deferred`, its workers ignoring Ctrl-C (:func:`in_worker`, or
+    ``initializer`` which must call it), and killed, never waited on, when the body raises or
+    a signal arrives while it shuts down."""
     from concurrent.futures import ProcessPoolExecutor
 
     kwargs.setdefault("initializer", in_worker)
@@ -89,26 +90,26 @@ def process_pool(workers, mp_context, **kwargs):
         pool = ProcessPoolExecutor(workers, mp_context=mp_context, **kwargs)
     try:
         yield pool
+        pool.shutdown(wait=True)  # every task is done: quick
+        check()  # a signal swallowed by the pool's callbacks meanwhile
     except BaseException:
         stop_pool(pool)
         raise
-    with deferred():
-        pool.shutdown(wait=True)
 
 
 def stop_pool(pool):
     """Kill the workers of ``pool`` and shut it down (the killed workers break it at once,
     so the wait is short; it releases the pool's semaphores, which the multiprocessing
-    resource tracker would otherwise report at exit)."""
+    resource tracker would otherwise report at exit). A second signal meanwhile changes
+    nothing: the command is stopping already."""
     import gc
 
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
     try:
         for process in list((getattr(pool, "_processes", None) or {}).values()):
             with contextlib.suppress(OSError, ValueError, AttributeError):
                 process.kill()
         pool.shutdown(wait=True, cancel_futures=True)
-        del pool
-        gc.collect()
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+    except KeyboardInterrupt:
+        pass
+    del pool
+    gc.collect()
