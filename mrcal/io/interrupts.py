@@ -11,6 +11,7 @@ critical section (pool start-up, submission, shutdown); they are delivered when 
 
 import contextlib
 import signal
+import sys
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _received = []
@@ -33,9 +34,17 @@ def _raise(signum, frame):
     raise Terminated() if signum == signal.SIGTERM else Interrupted()
 
 
+# A pool (or a Dask cluster) stopped by a signal leaves its semaphores to multiprocessing's
+# resource tracker, which frees them and says so on stderr ("leaked semaphore objects"): not
+# the user's news. The tracker is started with this process's -W options (sys.warnoptions).
+_TRACKER_NOTE = "ignore::UserWarning:multiprocessing.resource_tracker"
+
+
 def install():
     """Both signals raise; returns the previous handlers, for :func:`restore`."""
     _received.clear()
+    if _TRACKER_NOTE not in sys.warnoptions:
+        sys.warnoptions.append(_TRACKER_NOTE)
     return {s: signal.signal(s, _raise) for s in SIGNALS}
 
 

@@ -141,9 +141,12 @@ class DaskExecutor:
         for name in ("distributed", "tornado", "bokeh"):  # their INFO chatter is not ours
             logging.getLogger(name).setLevel(logging.WARNING if quiet else logging.DEBUG)
         if self.address is None:
+            # the workers' own logs (heartbeats lost while an interrupted study stops them,
+            # cancelled tasks) are the cluster's business; -v shows them
             self._cluster = distributed.LocalCluster(
                 n_workers=self.workers, threads_per_worker=1, processes=self.processes,
-                dashboard_address=":0")
+                dashboard_address=":0",
+                silence_logs=logging.CRITICAL if quiet else logging.DEBUG)
             self._client = distributed.Client(self._cluster)
         else:
             try:
