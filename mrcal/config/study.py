@@ -239,9 +239,9 @@ class Study:
         """Layer defaults < ``config_file`` (TOML) < ``overrides`` (``section.key=value``)."""
         study = cls.defaults(schema)
         if config_file is not None:
-            study = study.updated(read_toml(config_file), origin=str(config_file))
+            study = study.updated(read_toml(config_file), origin=str(config_file), layer=True)
         for text in overrides:
-            study = study.updated(parse_override(text), origin="--set")
+            study = study.updated(parse_override(text), origin="--set", layer=True)
         return study
 
     @classmethod
@@ -291,8 +291,11 @@ class Study:
         validate(study)  # the cross-key checks of the command line: one shared validation
         return study
 
-    def updated(self, table, origin="input"):
-        """A new study with the nested ``table`` (user keys with units) applied on top."""
+    def updated(self, table, origin="input", layer=False):
+        """A new study with the nested ``table`` (user keys with units) applied on top.
+
+        ``layer``: a layer of :meth:`resolve` (the file, a --set), whose keys are remembered so
+        that a later layer giving a quantity in another unit is one warning line."""
         values = {section: dict(v) for section, v in self._values.items()}
         given = dict(self._given)
         for section, entries in table.items():
@@ -312,8 +315,9 @@ class Study:
                 seen[name] = key
                 param = self.schema[section][name]
                 values[section][name] = _to_si(f"{section}.{key}", value, param, token)
-                _warn_other_unit(given, section, name, key, origin)
-                given[section, name] = (key, origin)
+                if layer:
+                    _warn_other_unit(given, section, name, key, origin)
+                    given[section, name] = (key, origin)
         return Study(values, self.schema, given)
 
     # -- access
