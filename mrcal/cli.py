@@ -104,31 +104,14 @@ def _command_of(argv):
 
 def _configure_logging(args):
     from mrcal.io import progress
+    from mrcal.io.logfilter import warn_once
 
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     logging.basicConfig(level=level, format="mrcal: %(message)s", stream=sys.stderr, force=True)
-    for handler in logging.getLogger().handlers:
-        handler.addFilter(_once())
+    warn_once()  # a check run for every point of a study says each thing once
     # scikit-fem logs every assembly at INFO: noise for a user unless debugging
     logging.getLogger("skfem").setLevel(logging.DEBUG if args.verbose else logging.WARNING)
     progress.set_enabled(not args.quiet and sys.stdout.isatty())
-
-
-def _once():
-    """A logging filter that lets each warning through once (a check run for every point of a
-    study would repeat it for each)."""
-    seen = set()
-
-    def first_time(record):
-        if record.levelno < logging.WARNING:
-            return True
-        message = record.getMessage()
-        if message in seen:
-            return False
-        seen.add(message)
-        return True
-
-    return first_time
 
 
 def _config_action(study, args):

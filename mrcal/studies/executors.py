@@ -22,6 +22,7 @@ import socket
 
 from mrcal.errors import ConfigError
 from mrcal.io import interrupts
+from mrcal.io.logfilter import warn_once
 
 DASK_MISSING = "--executor dask needs the optional extra: pip install 'mrcal-sfd[dask]'"
 
@@ -41,6 +42,7 @@ def _worker_init(level):
     interrupts.in_worker()
     level = level if level <= logging.DEBUG else max(level, logging.WARNING)
     logging.basicConfig(level=level, format="mrcal: %(message)s", force=True)
+    warn_once()
     logging.getLogger("skfem").setLevel(max(level, logging.WARNING))
 
 
