@@ -176,8 +176,8 @@ def clear_folder(folder):
 # host, so a pid reused by another program (pid 1 after a reboot in a container) is a stale
 # lock. A lock anywhere above or below the folder of a live owner keeps a second command out:
 # ``run --out X`` and ``simulate --out X/simulate`` cannot both write. Two commands started at
-# the same moment both create their locks, then both look around: the older lock (by its
-# creation time, then host and pid) wins, and the younger command refuses.
+# the same moment both create their locks, then both look around: the older lock (by the time
+# the kernel linked it into its folder, then host and pid) wins, and the younger refuses.
 
 
 def _process_start(pid):
@@ -256,9 +256,23 @@ def _live(owner):
     return _is_mrcal(pid)  # an old lock with a pid only: some other program has it now
 
 
-def _older(owner, mine):
-    key = lambda o: (o.get("since_ns", 0), str(o.get("host", "")), o.get("pid", 0))  # noqa
-    return key(owner) < key(mine)
+def _created_ns(path):
+    """When the lock file ``path`` entered its folder: its inode's change time, which the
+    kernel sets when the file is linked in (a time no process chooses, so two locks made at
+    the same moment are ordered the same way by everyone); None when it is gone."""
+    try:
+        return path.stat().st_ctime_ns
+    except OSError:
+        return None
+
+
+def _older(theirs, their_path, me, my_path):
+    """True when the lock ``their_path`` was made before ``my_path`` (ties: by host and pid)."""
+    ours, other = _created_ns(my_path), _created_ns(their_path)
+    if ours is None or other is None:
+        return other is not None
+    key = lambda stamp, o: (stamp, str(o.get("host", "")), o.get("pid", 0))  # noqa: E731
+    return key(other, theirs) < key(ours, me)
 
 
 def _describe(owner, path):
@@ -350,7 +364,8 @@ def locked(folder):
             taken = owner is None
             for other in _other_locks(folder, path) if taken else ():
                 theirs = _owner(other)
-                if _live(theirs) and theirs["pid"] != me["pid"] and _older(theirs, me):
+                if _live(theirs) and theirs["pid"] != me["pid"] and \
+                        _older(theirs, other, me, path):
                     owner, where = theirs, other
                     break
         if owner is not None:
