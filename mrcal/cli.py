@@ -12,11 +12,11 @@ import argparse
 import importlib
 import json
 import logging
-import signal
 import sys
 from pathlib import Path
 
 from mrcal import __version__
+from mrcal.io import interrupts
 
 log = logging.getLogger("mrcal")
 
@@ -35,13 +35,14 @@ class UsageError(Exception):
     """A malformed command line (argparse's error), reported on one line."""
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised like Ctrl-C so that every atomic write cleans up after itself."""
-
-
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
         raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+def _folder_argument(text):
+    """``--out`` as given (``Path("")`` would silently be the current folder)."""
+    return Path(text) if text else ""
 
 
 def _common_options(config=True):
@@ -56,7 +57,7 @@ def _common_options(config=True):
     group.add_argument("--set", metavar="SECTION.KEY=VALUE", action="append", default=[],
                        help="override one key, with its unit in the key name, e.g. "
                             "--set geometry.clearance_mm=2.0 (repeatable, applied last)")
-    group.add_argument("--out", metavar="DIR", type=Path,
+    group.add_argument("--out", metavar="DIR", type=_folder_argument,
                        help="output folder (default: results/<subcommand>); made if missing")
     group.add_argument("-q", "--quiet", action="store_true",
                        help="no progress bars, warnings and errors only")
@@ -107,9 +108,11 @@ def _command_of(argv):
 
 def _configure_logging(args):
     from mrcal.io import progress
+    from mrcal.io.logfilter import warn_once
 
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     logging.basicConfig(level=level, format="mrcal: %(message)s", stream=sys.stderr, force=True)
+    warn_once()  # a check run for every point of a study says each thing once
     # scikit-fem logs every assembly at INFO: noise for a user unless debugging
     logging.getLogger("skfem").setLevel(logging.DEBUG if args.verbose else logging.WARNING)
     progress.set_enabled(not args.quiet and sys.stdout.isatty())
@@ -135,10 +138,15 @@ def _config_action(study, args):
 
 def _output_folder(args):
     from mrcal.errors import ConfigError
+    from mrcal.io.folder import check_targets
 
-    out = args.out or Path("results") / args.command
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out}: exists and is not a folder")
+    out = Path("results") / args.command if args.out is None else args.out
+    if not str(out):
+        raise ConfigError("--out: empty; give the path of a folder (. for this one)")
+    try:
+        check_targets(out)
+    except ConfigError as error:
+        raise ConfigError(f"--out {error}") from None
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -210,19 +218,17 @@ def _interrupted_import(error):
         isinstance(e, KeyboardInterrupt) for e in (error.__cause__, error.__context__))
 
 
-def _terminate(signum, frame):
-    raise Terminated()
-
-
 def main(argv=None) -> int:
     """Run the command line; returns the exit status (0 ok, 1 run failed, 2 bad input)."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    previous = interrupts.install()
     try:
         command = _command_of(argv)
         args = build_parser(command if command in SUBCOMMANDS else "").parse_args(argv)
         _configure_logging(args)
-        return _run(args, argv)
+        status = _run(args, argv)
+        interrupts.check()  # a signal that some library swallowed is not lost
+        return status
     except SystemExit as stop:  # --help and --version
         return int(stop.code or 0)
     except UsageError as error:
@@ -230,11 +236,11 @@ def main(argv=None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt as stop:
         print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
-        return 143 if isinstance(stop, Terminated) else 130
+        return 143 if isinstance(stop, interrupts.Terminated) else 130
     except Exception as error:
-        if _interrupted_import(error):
+        if _interrupted_import(error) or interrupts.received():
             print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
-            return 130
+            return interrupts.received() or 130
         status, line = _report(error)
         print(_one_line(line), file=sys.stderr)
         if getattr(error, "partial", None) is None and status == EXIT_FAILED and \
@@ -243,4 +249,4 @@ def main(argv=None) -> int:
             traceback.print_exc()
         return status
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        interrupts.restore(previous)

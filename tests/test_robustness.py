@@ -20,13 +20,16 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
 import pytest
 
-from hostile import (Case, changes, finish, interrupt, leftovers, mrcal, old_result, run_batch,
-                     selected_cases, snapshot, start, tracebacks)
+
+from hostile import (Case, changes, environment, finish, interrupt, leftovers, mrcal,
+                     old_result, processes_in, run_batch, selected_cases, snapshot, start,
+                     tracebacks)
 
 # a quick run that passes the forward critical speed (198 rad/s) with one case in about 5 s:
 # the ramp 1.2 s and end 1.6 s are scaled by 0.25 under --quick (a 0.3 s ramp, 0.4 s run)
@@ -329,7 +332,202 @@ SIZES = [
             "--set", "mesh.film_layers=1000000", words=("film_layers", *SIZE_WORDS), timeout=20),
 ]
 
-REFUSED = USAGE + CONFIG_VALUES + CONFIG_FILES + CALIBRATION_FILES + PLACES + RUN_STAGE_INPUTS + SIZES
+# ---------------------------------------------------------------- issue 22: the newer surfaces
+
+def _table_law(**changes_):
+    """A valid calibration.json with a tabulated law (the linear circuit B = I / (X1 + X2 h)
+    on 5 films x 3 currents), then ``changes_`` applied: ``name=value`` replaces a top-level
+    entry, ``table_<entry>=value`` an entry of the table."""
+    films = [0.25e-3 + k * 1.125e-3 for k in range(5)]
+    currents = [0.5, 1.0, 2.0]
+    table = {"film_thickness_m": films, "current_A": currents,
+             "B_T": [[i / (0.33 + 677.0 * h) for h in films] for i in currents],
+             "B_per_A_at_zero_current_T_per_A": [1.0 / (0.33 + 677.0 * h) for h in films]}
+    record = {**GOOD_CAL, "tabulated_law": table,
+              "sweep": {"film_thickness_range_m": [films[0], films[-1]]}}
+    for name, value in changes_.items():
+        if name.startswith("table_"):
+            table[name[len("table_"):]] = value(table) if callable(value) else value
+        else:
+            record[name] = value
+    return record
+
+
+def _scaled_B(factor):
+    return lambda table: [[b * factor for b in row] for row in table["B_T"]]
+
+
+def _string_current(table):
+    return ["0.5", *table["current_A"][1:]]
+
+
+TAMPERED_LAWS = [  # class 5: every field of a tabulated law checked by the loader
+    refused(f"simulate-table-{name}", "simulate", *TINY_SIM, "--out", "out", "--calibration",
+            "cal.json", setup=_both(_existing, _calibration(_table_law(**change))),
+            words=("--calibration", *words))
+    for name, change, words in [
+        ("current-string", {"table_current_A": _string_current}, ("current_A",)),
+        ("B-times-1e300", {"table_B_T": _scaled_B(1e300)}, ("B_T",)),
+        ("X1-negative", {"X1": -1.0}, ("X1",)),
+        ("B-negative", {"table_B_T": _scaled_B(-1.0)}, ("B_T",)),
+        ("B-boolean", {"table_B_T": [[True] * 5] * 3}, ("B_T",)),
+        ("B-ragged", {"table_B_T": lambda t: [row[:4] for row in t["B_T"]]}, ("B_T",)),
+        ("B-null", {"table_B_T": lambda t: [[None, *row[1:]] for row in t["B_T"]]}, ("B_T",)),
+        ("films-decreasing", {"table_film_thickness_m": lambda t: t["film_thickness_m"][::-1]},
+         ("film_thickness",)),
+        ("currents-not-increasing", {"table_current_A": [0.5, 0.5, 2.0]}, ("current_A",)),
+        ("B-not-rising-with-current", {"table_B_T": lambda t: t["B_T"][::-1]}, ("B_T",)),
+        ("permeance-missing", {"table_B_per_A_at_zero_current_T_per_A": None}, ("B_per_A",)),
+        ("table-is-a-list", {"tabulated_law": [1, 2]}, ("tabulated_law",)),
+        ("film-range-reversed", {"sweep": {"film_thickness_range_m": [4e-3, 1e-3]}},
+         ("film_thickness_range",)),
+    ]
+]
+
+
+def _study_file(text, name="study.toml"):
+    return _both(_existing, _write(name, text))
+
+
+STUDY_CAL = '[study]\nquick = true\ncalibration = "cal.json"\n[vary]\n"rotor.mass_kg" = [20, 21]\n'
+STUDY_CONFIG = '[study]\nquick = true\ncalibration = "config"\n[vary]\n"rotor.mass_kg" = [20, 21]\n'
+STUDY_INPUTS = [  # class 3: everything a study or an optimisation needs, before the first file
+    refused("study-calibration-truncated", "study", "study.toml", "-q", "--out", "out",
+            setup=_both(_study_file(STUDY_CAL), _calibration('{"X1": 0.32, "X2": 6')),
+            words=("calibration",)),
+    refused("study-calibration-tampered-table", "study", "study.toml", "-q", "--out", "out",
+            setup=_both(_study_file(STUDY_CAL),
+                        _calibration(_table_law(table_B_T=_scaled_B(1e300)))), words=("B_T",)),
+    refused("study-calibration-X1-string", "study", "study.toml", "-q", "--out", "out",
+            setup=_both(_study_file(STUDY_CAL), _calibration(cal(X1="0.3"))), words=("X1",)),
+    refused("study-range-num-1e9", "study", "study.toml", "-q", "--out", "out", timeout=20,
+            setup=_study_file('[vary]\n"rotor.mass_kg" = {start = 10, stop = 30, '
+                              'num = 1000000000}\n'), words=("num", "max_points")),
+    refused("study-range-product-too-large", "study", "study.toml", "-q", "--out", "out",
+            setup=_study_file('[vary]\n"rotor.mass_kg" = {start = 10, stop = 30, num = 1500}'
+                              '\n"rotor.eccentricity_um" = {start = 100, stop = 300, '
+                              'num = 1500}\n'), words=("max_points",), timeout=20),
+    refused("study-sample-n-1e12", "study", "study.toml", "-q", "--out", "out", timeout=20,
+            setup=_study_file('[sample]\nn = 1000000000000\n[vary]\n'
+                              '"rotor.mass_kg" = {low = 10, high = 30}\n'),
+            words=("max_points",)),
+    refused("study-point-cross-key", "study", "study.toml", "-q", "--out", "out",
+            setup=_study_file(STUDY_CONFIG.replace('"rotor.mass_kg" = [20, 21]',
+                                                   '"current.low_A" = [1.0, 2.5]')),
+            words=("low_A",)),
+    refused("optimize-popsize-100000", "optimize", "--quick", "-q", "--calibration", "config",
+            "--out", "out", "--popsize", "100000", words=("--popsize", "limit")),
+    refused("optimize-maxiter-huge", "optimize", "--quick", "-q", "--calibration", "config",
+            "--out", "out", "--maxiter", "1000000", words=("--maxiter", "limit")),
+    refused("optimize-high-above-max-current", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--bound", "high_A=1.5:3", words=("--bound", "high_A",
+                                                                        "max_current")),
+    refused("optimize-low-negative", "optimize", "--quick", "-q", "--calibration", "config",
+            "--out", "out", "--bound", "low_A=-1:0.5", words=("--bound", "low_A")),
+    refused("optimize-speed-beyond-profile", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--bound", "end_rad_per_s=200:5000",
+            words=("--bound", "end_rad_per_s")),
+    refused("optimize-bounds-exclude-own-schedule", "optimize", "--quick", "-q",
+            "--calibration", "config", "--out", "out", "--bound", "high_A=1.5:1.9",
+            words=("--bound",)),
+    refused("optimize-calibration-tampered", "optimize", "--quick", "-q", "--calibration",
+            "cal.json", "--out", "out",
+            setup=_both(_existing, _calibration(_table_law(X1=-1.0))), words=("X1",)),
+    refused("optimize-max-evaluations-zero", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--max-evaluations", "0", words=("--max-evaluations",)),
+]
+
+DASK = [  # class 4: the --scheduler address, checked and connected before anything is written
+    refused(f"study-scheduler-{name}", "study", "study.toml", "-q", "--out", "out",
+            "--executor", "dask", "--scheduler", address, setup=_study_file(STUDY_CONFIG),
+            words=("--scheduler",), timeout=30)
+    for name, address in [("garbage", "garbage"), ("no-port", "tcp://127.0.0.1"),
+                          ("port-too-large", "tcp://127.0.0.1:99999"),
+                          ("refused-port", "tcp://127.0.0.1:1"),
+                          ("unknown-host", "tcp://no-such-host.invalid:8786"),
+                          ("empty", ""), ("scheme-only", "tcp://")]
+] + [
+    refused("optimize-scheduler-garbage", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--executor", "dask", "--scheduler", "not an address",
+            words=("--scheduler",), timeout=30),
+    refused("optimize-scheduler-refused", "optimize", "--quick", "-q", "--calibration",
+            "config", "--out", "out", "--executor", "dask", "--scheduler", "127.0.0.1:1",
+            words=("--scheduler",), timeout=30),
+    refused("study-scheduler-with-local", "study", "study.toml", "-q", "--out", "out",
+            "--scheduler", "tcp://127.0.0.1:1", setup=_study_file(STUDY_CONFIG),
+            words=("--scheduler",)),
+]
+
+TARGETS = [  # class 7: every target path checked before the first write
+    refused("run-out-child-mesh-is-a-file", "run", "--quick", "-q", "--out", "out",
+            setup=_both(_existing, _file("out/mesh")), words=("mesh",)),
+    refused("run-out-child-simulate-is-a-file", "run", "--quick", "-q", "--out", "out",
+            setup=_both(_existing, _file("out/simulate")), words=("simulate",)),
+    refused("simulate-out-empty", "simulate", *TINY_SIM, "--out", "", setup=_existing,
+            words=("--out",)),
+    refused("run-out-empty", "run", "--quick", "-q", "--out", "", setup=_existing,
+            words=("--out",)),
+    refused("study-out-empty", "study", "study.toml", "-q", "--out", "",
+            setup=_study_file(STUDY_CONFIG), words=("--out",)),
+    refused("simulate-config-toml-is-a-folder", "simulate", *TINY_SIM, "--out", "out",
+            setup=lambda folder: (folder / "out" / "version.json").mkdir(parents=True),
+            words=("version.json",)),
+    refused("campbell-out-parent-is-a-file", "campbell", "-q", "--out", "f/g/h",
+            setup=_file("f"), words=("f",)),
+]
+
+SANITY = [  # class 8: physical sanity as a validation rule, before anything runs
+    refused(f"{command}-{key.replace('.', '-')}-{value}", command, *args, "--out", "out",
+            "--set", f"{key}={value}", words=(key.partition(".")[2],))
+    for command, args in (("run", ("--quick", "-q")),)
+    for key, value in [("speed.campbell_max_speed_rad_per_s", "1e308"),
+                       ("geometry.air_margin_m", "1e308"),
+                       ("rotor.cage_stiffness_N_per_m", "[0, 0]"),
+                       ("speed.omega_end_rpm", "1e308"),
+                       ("rotor.mass_kg", "1e300"), ("damper.radius_m", "1e200"),
+                       ("rotor.eccentricity_m", "1e100"), ("speed.end_time_s", "1e300"),
+                       ("fluid.viscosity_Pa_s", "1e200"), ("geometry.max_current_A", "1e30"),
+                       ("speed.table_speeds_rad_per_s", "[50, 1e300]")]
+] + [
+    refused("simulate-table-speed-1e300", "simulate", *TINY_SIM, "--out", "out", "--set",
+            "speed.profile=table", "--set", "speed.table_speeds_rad_per_s=[50, 1e300]",
+            words=("table_speeds",)),
+    refused("campbell-max-speed-1e308-rpm", "campbell", "-q", "--out", "out", "--set",
+            "speed.campbell_max_speed_rpm=1e308", words=("campbell_max_speed",)),
+    refused("study-point-beyond-sanity", "study", "study.toml", "-q", "--out", "out",
+            setup=_study_file(STUDY_CONFIG.replace("[20, 21]", "[20, 1e300]")),
+            words=("mass_kg",)),
+]
+
+SURPRISES = [  # class 9: refused where the result would be wrong
+    refused("simulate-nonlinear-without-calibration", "simulate", *TINY_SIM, "--out", "out",
+            "--config", str(Path(__file__).resolve().parents[1] / "examples" / "realistic.toml"),
+            words=("--calibration", "nonlinear")),
+    refused("simulate-nonlinear-set-without-calibration", "simulate", *TINY_SIM, "--out", "out",
+            "--set", "materials.model=nonlinear", words=("--calibration",)),
+]
+
+NEW_SURFACES = TAMPERED_LAWS + STUDY_INPUTS + DASK + TARGETS + SANITY + SURPRISES
+
+REFUSED = (USAGE + CONFIG_VALUES + CONFIG_FILES + CALIBRATION_FILES + PLACES + RUN_STAGE_INPUTS
+           + SIZES + NEW_SURFACES)
+
+
+# the hostile inputs of the new surfaces: a representative of each group runs by default, the
+# rest with -m slow (each case is mostly an interpreter start-up)
+_DEFAULT_NEW = {"simulate-table-current-string", "simulate-table-B-times-1e300",
+                "simulate-table-X1-negative", "study-calibration-truncated",
+                "study-range-num-1e9", "optimize-popsize-100000",
+                "optimize-high-above-max-current", "study-scheduler-garbage",
+                "study-scheduler-refused-port", "run-out-child-mesh-is-a-file",
+                "simulate-out-empty", "run-speed-campbell_max_speed_rad_per_s-1e308",
+                "run-rotor-cage_stiffness_N_per_m-[0, 0]",
+                "simulate-nonlinear-without-calibration"}
+
+
+def _marked(cases):
+    return [case if case.id in _DEFAULT_NEW or case not in NEW_SURFACES
+            else pytest.param(case, marks=pytest.mark.slow) for case in cases]
 
 
 @pytest.fixture(scope="module")
@@ -338,7 +536,7 @@ def refused_runs(request, tmp_path_factory):
     return run_batch(cases, lambda name: tmp_path_factory.mktemp(name[:40]))
 
 
-@pytest.mark.parametrize("case", REFUSED, ids=lambda case: case.id)
+@pytest.mark.parametrize("case", _marked(REFUSED), ids=lambda case: case.id)
 def test_hostile_input_is_refused_with_one_line_and_nothing_written(case, refused_runs):
     ran = refused_runs[case.id]
     outcome = ran.outcome
@@ -884,3 +1082,417 @@ def test_a_simulate_onto_a_full_disk_keeps_the_earlier_result(small_disk, tmp_pa
     assert {"config.toml", "version.json"} <= after.keys()
     assert after["config.toml"] == before["config.toml"]
     assert after["version.json"] == before["version.json"]
+
+
+# ================================================================ issue 22: tests by class
+
+# ---------------------------------------------------------------- class 6: the Python API
+
+def _api_misuse():
+    import numpy as np
+
+    import mrcal
+
+    study = mrcal.Study.default()
+    return {
+        "with_values(None)": (lambda: study.with_values(None), "values"),
+        "with_values('a=b')": (lambda: study.with_values("a=b"), "values"),
+        "with_values([...])": (lambda: study.with_values([("rotor.mass_kg", 3)]), "values"),
+        "with_values({1: 2})": (lambda: study.with_values({1: 2}), "values"),
+        "with_values low above high": (lambda: study.with_values(
+            {"current.low_A": 2, "current.high_A": 1}), "current.high_A"),
+        "with_values beyond sanity": (lambda: study.with_values(
+            {"speed.omega_end_rpm": 1e308}), "omega_end"),
+        "simulate(None)": (lambda: mrcal.simulate(None), "study"),
+        "simulate('study.toml')": (lambda: mrcal.simulate("study.toml"), "study"),
+        "simulate(S, options={...})": (lambda: mrcal.simulate(study, options={"quick": True}),
+                                       "options"),
+        "simulate(S, law=3)": (lambda: mrcal.simulate(study, law=3), "law"),
+        "simulate(S, bogus=1)": (lambda: mrcal.simulate(study, bogus=1), "bogus"),
+        "campbell({...})": (lambda: mrcal.campbell({"rotor.mass_kg": 20}), "study"),
+        "calibrate(S, SimulateOptions())": (lambda: mrcal.calibrate(
+            study, mrcal.SimulateOptions()), "options"),
+        "mesh(S, CalibrateOptions())": (lambda: mrcal.mesh(study, mrcal.CalibrateOptions()),
+                                        "options"),
+        "run(S, '')": (lambda: mrcal.run(study, ""), "out"),
+        "run(S, None)": (lambda: mrcal.run(study, None), "out"),
+        "compare(3)": (lambda: mrcal.compare(3), "calibration"),
+        "optimize(None, ...)": (lambda: mrcal.optimize(None, mrcal.LocalExecutor(1)),
+                                "objective"),
+        "run_study(None, ...)": (lambda: mrcal.run_study(None, "out", mrcal.LocalExecutor(1)),
+                                 "spec"),
+        "LocalExecutor(0)": (lambda: mrcal.LocalExecutor(0), "--workers"),
+        "OptimizeOptions(popsize=np.int64(0))": (lambda: mrcal.OptimizeOptions(popsize=0),
+                                                 "popsize"),
+        "compare({})": (lambda: mrcal.compare({}), "X1"),
+        "compare({X1: text})": (lambda: mrcal.compare({"X1": "a", "X2": 3.0}), "X1"),
+        "Study.from_toml(None)": (lambda: mrcal.Study.from_toml(None), "path"),
+        "default_space(None)": (lambda: mrcal.default_space(None), "study"),
+        "ScheduleObjective(None, None)": (lambda: mrcal.ScheduleObjective(None, None), "base"),
+        "mesh(S, MeshOptions(eccentricity='a'))": (lambda: mrcal.mesh(
+            study, mrcal.MeshOptions(eccentricity="a")), "eccentricity"),
+        "LocalExecutor(np.int64(2)) accepted": (lambda: mrcal.LocalExecutor(np.int64(2)), None),
+        "OptimizeOptions(popsize=np.int64(3)) accepted": (
+            lambda: mrcal.OptimizeOptions(popsize=np.int64(3)), None),
+        "with_values np.int64 accepted": (lambda: study.with_values(
+            {"rotor.mass_kg": np.int64(25), "current.high_A": np.float32(1.5)}), None),
+    }
+
+
+@pytest.mark.parametrize("name", list(_api_misuse()))
+def test_api_misuse_raises_a_value_or_type_error_naming_the_argument(name):
+    import mrcal
+
+    call, word = _api_misuse()[name]
+    if word is None:  # accepted like the plain Python number
+        result = call()
+        if isinstance(result, mrcal.Study):
+            assert result.si("rotor")["mass"] == 25.0
+        return
+    with pytest.raises((ValueError, TypeError)) as raised:
+        call()
+    assert not isinstance(raised.value, AttributeError)
+    assert word in str(raised.value), str(raised.value)
+
+
+def test_a_save_onto_an_output_name_that_is_a_folder_leaves_no_partial_file(tmp_path):
+    import mrcal
+
+    study = mrcal.Study.default().with_values({"outputs.figures": False})
+    result = mrcal.campbell(study.with_values({"speed.campbell_points": 11}))
+    (tmp_path / "out" / "campbell.csv").mkdir(parents=True)
+    with pytest.raises(OSError):
+        result.save(tmp_path / "out")
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["campbell.csv"]
+    with pytest.raises(ValueError, match="folder"):
+        result.save("")
+
+
+# ---------------------------------------------------------------- class 2: locks of a tree
+
+def _foreign_lock(folder, pid):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / ".mrcal.lock").write_text(f"{pid}\n")
+
+
+def test_a_lock_of_pid_1_of_an_older_format_is_stale(tmp_path):
+    # pid 1 is alive but is no mrcal run (init, or the container's entry point)
+    _foreign_lock(tmp_path / "out", 1)
+    outcome = mrcal(("campbell", "-q", "--set", "speed.campbell_points=11", "--set",
+                     "outputs.figures=false", "--out", "out"), tmp_path, timeout=60)
+    _assert_clean_success(outcome)
+    assert not (tmp_path / "out" / ".mrcal.lock").exists()
+
+
+@pytest.mark.slow
+def test_a_lock_whose_pid_started_later_is_stale(tmp_path):
+    # the pid of this test's process, but a start time of another process: a reused pid
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / ".mrcal.lock").write_text(json.dumps(
+        {"pid": os.getpid(), "start": 1, "boot": None, "host": os.uname().nodename,
+         "since_ns": 0}))
+    outcome = mrcal(("campbell", "-q", "--set", "speed.campbell_points=11", "--set",
+                     "outputs.figures=false", "--out", "out"), tmp_path, timeout=60)
+    _assert_clean_success(outcome)
+
+
+@pytest.mark.parametrize("first, second", [
+    ("run", "simulate"),  # a parent busy: its child refused
+    pytest.param("simulate", "run", marks=pytest.mark.slow),  # a child busy: its parent refused
+], ids=["parent-then-child", "child-then-parent"])
+def test_a_busy_tree_refuses_a_parent_or_a_child(first, second, tmp_path):
+    folders = {"run": "X", "simulate": "X/simulate"}
+    busy = start((first, *SHORT_RUN, "--set", "current.cases=paper", "--out", folders[first]),
+                 tmp_path)
+    assert _wait_for(lambda: (tmp_path / folders[first] / ".mrcal.lock").exists(), 60)
+    other = mrcal((second, *SHORT_RUN, "--out", folders[second]), tmp_path, timeout=60)
+    busy.kill()
+    finish(busy, timeout=30)
+    assert not tracebacks(other), other.describe()
+    assert other.status == 2, other.describe()
+    assert len(other.err_lines) == 1 and str(busy.pid) in other.err_lines[0], other.describe()
+
+
+@pytest.mark.slow
+def test_a_simultaneous_start_on_one_tree_lets_at_most_one_run(tmp_path):
+    args = ("campbell", "-q", "--set", "speed.campbell_points=2001", "--set",
+            "outputs.figures=false")
+    runs = [start((*args, "--out", out), tmp_path) for out in ("X", "X/a", "X/a/b", "X")]
+    outcomes = [finish(p, timeout=120) for p in runs]
+    for outcome in outcomes:
+        assert outcome.status in (0, 2) and not tracebacks(outcome), outcome.describe()
+    # every refusal names the lock; at most one command wrote at a time: a refused one wrote
+    # nothing, so if two succeeded, they ran one after the other (never both at once)
+    refused = [o for o in outcomes if o.status == 2]
+    assert all("in use" in o.err_lines[0] for o in refused), [o.err for o in refused]
+    assert refused, "four commands on one tree all succeeded at once"
+
+
+# ---------------------------------------------------------------- class 1: signals
+
+STUDY_TOML = ('[study]\nquick = true\ncalibration = "config"\n[vary]\n'
+              '"rotor.eccentricity_um" = [150, 200, 250, 300]\n')
+INTERRUPTED = {
+    "study": ("study", "study.toml", "-q", "--workers", "2", "--out", "out"),
+    "optimize": ("optimize", "--quick", "-q", "--calibration", "config", "--workers", "2",
+                 "--popsize", "2", "--maxiter", "2", "--out", "out"),
+}
+
+
+def _assert_interrupted(outcome, sig):
+    assert outcome.status is not None, f"hang after {sig!r}\n{outcome.describe()}"
+    if "init_import_site" in outcome.err:
+        # the signal came while CPython itself was starting (importing site, before the first
+        # line of mrcal): the interpreter reports that, not mrcal; nothing was written
+        return
+    assert not tracebacks(outcome), outcome.describe()
+    assert "Exception ignored" not in outcome.err, outcome.describe()
+    if outcome.status == 0:  # finished before the signal arrived
+        return
+    assert outcome.status in (130 if sig == signal.SIGINT else 143, -sig), outcome.describe()
+    assert len(outcome.err_lines) <= 1, outcome.describe()
+
+
+def _signal_at(command, delay_s, sig, tmp_path):
+    (tmp_path / "study.toml").write_text(STUDY_TOML)
+    process = start(INTERRUPTED[command], tmp_path)
+    time.sleep(delay_s)
+    interrupt(process, sig)
+    outcome = finish(process, timeout=60)
+    _assert_interrupted(outcome, sig)
+    assert leftovers(tmp_path) == []
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
+    return outcome
+
+
+@pytest.mark.parametrize("command, delay_s, sig", [
+    ("study", 0.02, signal.SIGTERM),  # imports
+    ("study", 4.0, signal.SIGINT),  # pool start-up and the points
+    ("optimize", 5.0, signal.SIGTERM),  # the generations on the pool
+], ids=["study-imports-term", "study-pool-int", "optimize-pool-term"])
+def test_a_signal_ends_study_and_optimize_with_130_or_143(command, delay_s, sig, tmp_path):
+    _signal_at(command, delay_s, sig, tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["int", "term"])
+@pytest.mark.parametrize("delay_s", [0.01, 0.1, 0.3, 0.8, 1.5, 2.5, 3.5, 5.0, 7.0, 10.0])
+@pytest.mark.parametrize("command", list(INTERRUPTED))
+def test_a_signal_at_any_moment_of_study_and_optimize(command, delay_s, sig, tmp_path):
+    _signal_at(command, delay_s, sig, tmp_path)
+
+
+def _signal_after_line(args, text, delay_s, sig, folder):
+    """Start ``mrcal *args`` (logging on), send ``sig`` ``delay_s`` after the first stderr line
+    holding ``text``; the Outcome (stderr whole)."""
+    process = start(args, folder)
+    began = time.perf_counter()
+    lines = []
+    for line in process.stderr:
+        lines.append(line)
+        if text in line:
+            break
+    time.sleep(delay_s)
+    interrupt(process, sig)
+    signalled = time.perf_counter()
+    outcome = finish(process, timeout=60, started=began)
+    outcome.err = "".join(lines) + outcome.err
+    outcome.after_signal_s = time.perf_counter() - signalled
+    return outcome, process
+
+
+# the run of the issue's example, with the nonlinear magnetics whose sweep runs on a pool
+NONLINEAR_CALIBRATE = ("run", *[a for a in SHORT_RUN if a != "-q"], "--set",
+                       "materials.model=nonlinear", "--set", "outputs.figures=false", "--out",
+                       "run")
+
+
+@pytest.mark.parametrize("delay_s, sig", [
+    (0.05, signal.SIGINT), pytest.param(1.5, signal.SIGTERM, marks=pytest.mark.slow)],
+    ids=["int-pool-start", "term-sweep"])
+def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, tmp_path):
+    # the nonlinear sweep runs its chains on a pool of two processes
+    outcome, process = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig,
+                                          tmp_path)
+    assert outcome.status == (130 if sig == signal.SIGINT else 143), outcome.describe()
+    assert not tracebacks(outcome) and "Exception ignored" not in outcome.err, \
+        outcome.describe()
+    assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
+    # the workers are killed, not waited on: a chain of the sweep lasts many seconds; 5 s
+    # leaves room for a loaded machine
+    assert outcome.after_signal_s < 5.0, outcome.describe()
+    assert leftovers(tmp_path) == []
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["int", "term"])
+@pytest.mark.parametrize("delay_s", [0.0, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0])
+def test_a_signal_at_any_moment_of_the_sweep_pool(delay_s, sig, tmp_path):
+    outcome, _ = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig, tmp_path)
+    assert outcome.status in (0, 130 if sig == signal.SIGINT else 143), outcome.describe()
+    assert not tracebacks(outcome) and "Exception ignored" not in outcome.err, \
+        outcome.describe()
+    if outcome.status:  # logging is on: the progress lines, then the one line of the stop
+        assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
+        assert outcome.after_signal_s < 5.0, outcome.describe()
+    assert leftovers(tmp_path) == []
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
+
+
+# ---------------------------------------------------------------- class 4: Dask addresses
+
+@pytest.mark.parametrize("text", ["garbage", "", "tcp://", "tcp://host", "host:0",
+                                  "host:65536", "tcp://host:port", "udp://host:8786",
+                                  "tcp://ho st:8786", "tcp://host:8786/path", ":8786",
+                                  "tcp://-host:8786", None, 8786])
+def test_a_scheduler_address_of_the_wrong_form_is_refused_naming_the_option(text):
+    from mrcal.studies.executors import scheduler_address
+
+    with pytest.raises(ValueError, match="--scheduler"):
+        scheduler_address(text)
+
+
+@pytest.mark.parametrize("text, address", [
+    ("tcp://10.0.0.5:8786", "tcp://10.0.0.5:8786"), ("10.0.0.5:8786", "tcp://10.0.0.5:8786"),
+    ("tls://sched.example.org:8786", "tls://sched.example.org:8786"),
+    ("tcp://[::1]:8786", "tcp://[::1]:8786")])
+def test_a_scheduler_address_of_the_right_form_is_accepted(text, address):
+    from mrcal.studies.executors import scheduler_address
+
+    assert scheduler_address(text)[0] == address
+
+
+def test_a_refused_scheduler_port_is_reported_at_once_without_writing(tmp_path):
+    from mrcal.studies.executors import CONNECT_TIMEOUT_S, executor_from
+
+    began = time.perf_counter()
+    with pytest.raises(ValueError, match="--scheduler .*refused"):
+        executor_from("dask", scheduler="tcp://127.0.0.1:1")
+    assert time.perf_counter() - began < CONNECT_TIMEOUT_S  # refused at once, not timed out
+
+
+def test_an_output_folder_the_dask_workers_do_not_see_is_refused(tmp_path):
+    pytest.importorskip("dask.distributed")
+    from mrcal.studies.executors import DaskExecutor
+
+    with DaskExecutor(workers=1, processes=False) as executor:
+        executor.check_folder(tmp_path)  # seen: no error
+        with pytest.raises(ValueError, match="--out .*not visible"):
+            executor.check_folder(tmp_path / "elsewhere")
+
+
+def test_a_relative_out_reaches_the_workers_as_an_absolute_path(tmp_path, monkeypatch):
+    import mrcal
+    from mrcal.studies.spec import parse_study_file
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "study.toml").write_text(STUDY_TOML.replace("[150, 200, 250, 300]", "[150]"))
+    spec = parse_study_file("study.toml", ["speed.end_time_s=0.02"])
+    seen = []
+
+    class Recording(mrcal.LocalExecutor):
+        def check_folder(self, folder):
+            seen.append(folder)
+
+    mrcal.run_study(spec, "rel/out", Recording(1))
+    assert seen == [tmp_path / "rel" / "out"] and seen[0].is_absolute()
+
+
+# ---------------------------------------------------------------- class 9: told, not silent
+
+def _warnings_of(argv, capfd):
+    from mrcal.cli import main
+
+    status = main([str(a) for a in argv])
+    return status, [line for line in capfd.readouterr().err.splitlines() if line.strip()]
+
+
+def test_a_quantity_given_in_two_units_is_one_warning(tmp_path, capfd):
+    (tmp_path / "s.toml").write_text("[rotor]\nmass_kg = 20\n")
+    status, lines = _warnings_of(["config", "show", "--config", tmp_path / "s.toml", "--set",
+                                  "rotor.mass_g=21000"], capfd)
+    assert status == 0 and len(lines) == 1, lines
+    assert "mass_kg" in lines[0] and "mass_g" in lines[0]
+    # the same unit twice is an ordinary override: no warning
+    status, lines = _warnings_of(["config", "show", "--config", tmp_path / "s.toml", "--set",
+                                  "rotor.mass_kg=21"], capfd)
+    assert status == 0 and lines == [], lines
+
+
+@pytest.mark.parametrize("keys", [
+    ["materials.steel_curve=aisi_1010"],
+    ["materials.fluid_curve=table", "materials.fluid_table_H_A_per_m=[0, 1e3, 1e4, 1e5, 1e6]",
+     "materials.fluid_table_B_T=[0, 0.01, 0.1, 0.6, 1.5]"]], ids=["steel-curve", "fluid-table"])
+def test_a_bh_curve_under_the_linear_model_is_one_warning(keys, capfd):
+    status, lines = _warnings_of(["config", "show", *[a for k in keys for a in ("--set", k)]],
+                                 capfd)
+    assert status == 0 and len(lines) == 1 and "materials.model" in lines[0], lines
+
+
+def test_a_clearance_outside_the_calibration_files_films_is_one_warning(tmp_path, capfd):
+    # films of 1.5 to 4 mm calibrated; the damper's default clearance 1 mm (inside the configured
+    # sweep, so the configuration's own warning stays silent)
+    (tmp_path / "cal.json").write_text(json.dumps(_table_law(
+        sweep={"film_thickness_range_m": [1.5e-3, 4e-3]})))
+    argv = ["simulate", *TINY_SIM, "--set", "current.cases=low", "--set",
+            "outputs.figures=false", "--calibration", tmp_path / "cal.json", "--out",
+            tmp_path / "out"]
+    status, lines = _warnings_of(argv, capfd)
+    assert status == 0, lines
+    assert len(lines) == 1 and "calibration file" in lines[0], lines
+    status, lines = _warnings_of([*argv, "--set", "damper.clearance_mm=2"], capfd)
+    assert status == 0 and lines == [], lines
+
+
+_LOCKER = """
+import json, sys, time
+from mrcal.io.folder import locked
+folder, at = sys.argv[1], float(sys.argv[2])
+while time.time() < at:
+    pass
+try:
+    with locked(folder):
+        began = time.time()
+        time.sleep(0.4)
+        print(json.dumps({"folder": folder, "held": [began, time.time()]}))
+except ValueError as error:
+    print(json.dumps({"folder": folder, "refused": str(error)}))
+"""
+
+
+@pytest.mark.parametrize("stale", [False, pytest.param(True, marks=pytest.mark.slow)],
+                         ids=["fresh", "over-a-stale-lock"])
+def test_locks_taken_at_the_same_instant_on_one_tree_never_overlap(stale, tmp_path):
+    folders = ["X", "X/a", "X", "X/a/b", "X", "X/a"]
+    (tmp_path / "X").mkdir()
+    if stale:  # a lock of a dead process: several commands take it over at once
+        dead = subprocess.Popen([sys.executable, "-c", "pass"])
+        dead.wait()
+        _foreign_lock(tmp_path / "X", dead.pid)
+    at = time.time() + 3.0  # every process is past its imports by then
+    processes = [subprocess.Popen([sys.executable, "-c", _LOCKER, f, str(at)], cwd=tmp_path,
+                                  env=environment(), stdout=subprocess.PIPE, text=True)
+                 for f in folders]
+    results = [json.loads(p.communicate(timeout=60)[0]) for p in processes]
+    held = sorted(r["held"] for r in results if "held" in r)
+    assert held, results
+    for (_, end), (begin, _) in zip(held, held[1:]):
+        assert begin >= end, f"two commands held the tree at once: {results}"
+    assert all("in use" in r["refused"] for r in results if "refused" in r), results
+    assert leftovers(tmp_path) == [] and not list(tmp_path.rglob(".mrcal.lock*"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay_s", [1.0, 4.0, 8.0, 12.0])
+def test_a_signal_ends_a_dask_study_and_its_local_cluster(delay_s, tmp_path):
+    pytest.importorskip("dask.distributed")
+    (tmp_path / "study.toml").write_text(STUDY_TOML)
+    process = start(("study", "study.toml", "-q", "--executor", "dask", "--workers", "2",
+                     "--out", "out"), tmp_path)
+    time.sleep(delay_s)
+    interrupt(process, signal.SIGINT)
+    outcome = finish(process, timeout=60)
+    _assert_interrupted(outcome, signal.SIGINT)
+    # the cluster's processes are closed with a bounded timeout (5 s each)
+    assert _wait_for(lambda: not processes_in(tmp_path), 15), "Dask workers left running"

@@ -11,7 +11,6 @@ import multiprocessing
 import os
 import queue
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -23,6 +22,7 @@ from geometry import GeometryError
 from geometry.errors import mm
 from geometry.regions import BUILT_IN, FILM_NAME, film_thickness
 from mrcal.calibration.inductance import position_inductance
+from mrcal.io import interrupts
 from mrcal.io.progress import bar, progress
 
 REFERENCE_CURRENT = 1.0  # A; the one solve that linear materials scale to every current
@@ -229,7 +229,9 @@ _solved = None  # in a sweep's worker process: the queue that counts its solved 
 
 
 def _count_in(counter):
+    """A sweep worker's start: Ctrl-C left to the parent, solved positions counted on its queue."""
     global _solved
+    interrupts.in_worker()
     _solved = counter
 
 
@@ -297,11 +299,14 @@ def run_sweep(section, materials, spacing, sweep, solver=factorized_solve, worke
     chains = [c for c in balanced_chains(eccentricities, workers) if c.size]
     context = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
     solved = context.Queue()
-    with ProcessPoolExecutor(len(chains), mp_context=context, initializer=_count_in,
-                             initargs=(solved,)) as pool:
-        futures = [pool.submit(_chain_in_worker, (section, materials, spacing, chain,
-                                                  sweep.solved_currents, solver, None, max_cg))
-                   for chain in chains]
+    # Ctrl-C stops the workers (they ignore it themselves: _count_in calls in_worker)
+    with interrupts.process_pool(len(chains), context, initializer=_count_in,
+                                 initargs=(solved,)) as pool:
+        with interrupts.deferred():
+            futures = [pool.submit(_chain_in_worker, (section, materials, spacing, chain,
+                                                      sweep.solved_currents, solver, None,
+                                                      max_cg))
+                       for chain in chains]
         return _collect(futures, solved, len(eccentricities))
 
 

@@ -9,13 +9,16 @@ import dataclasses
 import difflib
 import hashlib
 import json
+import logging
 import math
 import stat
 import tomllib
 from pathlib import Path
 
+from collections.abc import Mapping
+
 from mrcal.config import units
-from mrcal.errors import ConfigError
+from mrcal.errors import ArgumentError, ConfigError, short_repr
 
 SOURCES = ("paper", "assumed", "choice")
 CHECKS = (None, "positive", "nonnegative")
@@ -42,6 +45,9 @@ class Param:
         Allowed values of a text parameter.
     empty : bool
         A list parameter that may be empty (e.g. an optional table; its default is then []).
+    maximum : float, optional
+        Largest value of a dimensionless number (a value with a unit is bounded by
+        :data:`mrcal.config.units.SANE_MAGNITUDE` of its dimension).
     """
 
     default: object
@@ -51,6 +57,7 @@ class Param:
     check: str | None = None
     choices: tuple | None = None
     empty: bool = False
+    maximum: float | None = None
 
     def __post_init__(self):
         if self.unit is not None and self.unit not in units.UNITS:
@@ -134,6 +141,8 @@ def _check_number(where, value, param):
         raise ConfigError(f"{where}: must be positive, got {value!r}")
     if param.check == "nonnegative" and not number >= 0:
         raise ConfigError(f"{where}: must be zero or positive, got {value!r}")
+    if param.maximum is not None and number > param.maximum:
+        raise ConfigError(f"{where}: must be at most {param.maximum:g}, got {value!r}")
 
 
 def _to_si(where, value, param, token):
@@ -164,18 +173,41 @@ def _to_si(where, value, param, token):
                               f"got {value!r}")
         for item in value:
             _check_number(where, item, param)
-        return _finite(where, units.to_si(value, token) if token else
-                       tuple(float(v) for v in value))
+        return _sane(where, units.to_si(value, token) if token else
+                     tuple(float(v) for v in value), token)
     _check_number(where, value, param)
-    return _finite(where, units.to_si(value, token) if token else float(value))
+    return _sane(where, units.to_si(value, token) if token else float(value), token)
 
 
-def _finite(where, si):
-    """A converted value must stay finite (1e308 Hz is inf rad/s)."""
+def _sane(where, si, token):
+    """A converted value must stay finite (1e308 Hz is inf rad/s) and within the sanity bound
+    of its dimension (:data:`mrcal.config.units.SANE_MAGNITUDE`)."""
     values = si if isinstance(si, (list, tuple)) else (si,)
     if not all(math.isfinite(v) for v in values):
         raise ConfigError(f"{where}: too large: not finite once converted to SI")
+    if token is not None:
+        limit = units.SANE_MAGNITUDE[units.dimension(token)]
+        worst = max((abs(v) for v in values), default=0.0)
+        if worst > limit:
+            raise ConfigError(f"{where}: {units.from_si(worst, token):g} is beyond any damper "
+                              f"rig (the sanity bound is {units.sane_limit(token):g} "
+                              f"{units.symbol(token)})")
     return si
+
+
+def plain_value(value):
+    """A value from Python code as TOML would give it: numpy scalars as Python numbers, numpy
+    arrays and tuples as lists (so ``np.int64(3)`` is accepted like ``np.float64(3.0)``)."""
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (np.ndarray, tuple)):
+        return [plain_value(v) for v in (value.tolist() if isinstance(value, np.ndarray)
+                                         else value)]
+    if isinstance(value, list):
+        return [plain_value(v) for v in value]
+    return value
 
 
 # --------------------------------------------------------------------------- the study
@@ -188,9 +220,10 @@ class Study:
     :meth:`build`, which maps their validation errors back onto configuration keys.
     """
 
-    def __init__(self, values, schema):
+    def __init__(self, values, schema, given=None):
         self._values = values
         self.schema = schema
+        self._given = dict(given or {})  # (section, name) -> (user key, origin) of each layer
 
     # -- construction
 
@@ -211,9 +244,9 @@ class Study:
         """Layer defaults < ``config_file`` (TOML) < ``overrides`` (``section.key=value``)."""
         study = cls.defaults(schema)
         if config_file is not None:
-            study = study.updated(read_toml(config_file), origin=str(config_file))
+            study = study.updated(read_toml(config_file), origin=str(config_file), layer=True)
         for text in overrides:
-            study = study.updated(parse_override(text), origin="--set")
+            study = study.updated(parse_override(text), origin="--set", layer=True)
         return study
 
     @classmethod
@@ -228,6 +261,9 @@ class Study:
     @classmethod
     def from_toml(cls, path):
         """The defaults with the TOML study file ``path`` layered on top (as ``--config``)."""
+        if not isinstance(path, (str, Path)) and not hasattr(path, "__fspath__"):
+            raise ArgumentError(f"path: expected the path of a TOML study file, got "
+                                f"{type(path).__name__} {short_repr(path)}")
         return cls.resolve(config_file=path)
 
     def with_values(self, values):
@@ -242,17 +278,31 @@ class Study:
         >>> Study.default().with_values({"rotor.mass_kg": 25}).si("rotor")["mass"]
         25.0
         """
+        from mrcal.config.schema import validate
+
+        if not isinstance(values, Mapping):
+            raise ArgumentError(f"values: expected a dict such as {{'rotor.mass_kg': 25}}, got "
+                                f"{type(values).__name__} {short_repr(values)}")
         table = {}
         for dotted, value in values.items():
-            section, dot, key = str(dotted).partition(".")
+            if not isinstance(dotted, str):
+                raise ArgumentError(f"values: a key must be text such as 'rotor.mass_kg', got "
+                                    f"{type(dotted).__name__} {short_repr(dotted)}")
+            section, dot, key = dotted.partition(".")
             if not dot or not section or not key:
                 raise ConfigError(f"{dotted}: expected a key of the form section.key_unit")
-            table.setdefault(section, {})[key] = value
-        return self.updated(table, origin="with_values")
+            table.setdefault(section, {})[key] = plain_value(value)
+        study = self.updated(table, origin="with_values")
+        validate(study)  # the cross-key checks of the command line: one shared validation
+        return study
 
-    def updated(self, table, origin="input"):
-        """A new study with the nested ``table`` (user keys with units) applied on top."""
+    def updated(self, table, origin="input", layer=False):
+        """A new study with the nested ``table`` (user keys with units) applied on top.
+
+        ``layer``: a layer of :meth:`resolve` (the file, a --set), whose keys are remembered so
+        that a later layer giving a quantity in another unit is one warning line."""
         values = {section: dict(v) for section, v in self._values.items()}
+        given = dict(self._given)
         for section, entries in table.items():
             if section not in self.schema:
                 hint = difflib.get_close_matches(section, list(self.schema), n=1)
@@ -270,7 +320,10 @@ class Study:
                 seen[name] = key
                 param = self.schema[section][name]
                 values[section][name] = _to_si(f"{section}.{key}", value, param, token)
-        return Study(values, self.schema)
+                if layer:
+                    _warn_other_unit(given, section, name, key, origin)
+                    given[section, name] = (key, origin)
+        return Study(values, self.schema, given)
 
     # -- access
 
@@ -366,6 +419,18 @@ def _default_schema():
     from mrcal.config.schema import load_schema
 
     return load_schema()
+
+
+def _warn_other_unit(given, section, name, key, origin):
+    """One line when a later layer gives a quantity in another unit than an earlier one (a
+    file's clearance_mm and --set clearance_um): the later value wins, as always, but a user
+    who meant to edit the first may not know the second exists."""
+    earlier = given.get((section, name))
+    if earlier is not None and earlier[0] != key:
+        logging.getLogger("mrcal").warning(
+            "%s.%s given twice in different units: %s.%s in %s, then %s.%s in %s; the "
+            "last one is used", section, name, section, earlier[0], earlier[1], section, key,
+            origin)
 
 
 def _plain(value):

@@ -179,8 +179,32 @@ def default_space(study, ramp=False, overrides=None):
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise ConfigError(f"--bound {name}: expected LOW:HIGH with LOW < HIGH, got "
                               f"{lo:g}:{hi:g}")
+        _check_bound(study, name, lo, hi)
         bounds[name] = (lo, hi)
     return ScheduleSpace(bounds, fixed)
+
+
+def bound_limits(study):
+    """What each variable may span in ``study``: the currents within [0, geometry.max_current],
+    the window's speeds within the speed profile's own range, the ramp widths positive and
+    within that range's width. ``{variable: (low, high, what)}``."""
+    from mrcal.config.schema.dynamics import run_speed_range
+
+    top = study.si("geometry")["max_current"]
+    slow, fast = run_speed_range(study)
+    speeds = (slow, fast, f"the speed range of the run-up ({slow:g} to {fast:g} rad/s, [speed])")
+    current = (0.0, top, f"0 to {study.key('geometry', 'max_current')} = {top:g} A")
+    width = (0.0, fast - slow, f"0 to the width of the speed range ({fast - slow:g} rad/s)")
+    return {"start_rad_per_s": speeds, "end_rad_per_s": speeds, "high_A": current,
+            "low_A": current, "rise_rad_per_s": width, "fall_rad_per_s": width}
+
+
+def _check_bound(study, name, lo, hi):
+    low, high, what = bound_limits(study)[name]
+    slack = 1e-9 * max(abs(low), abs(high), 1.0)  # a bound written from a rounded value
+    if lo < low - slack or hi > high + slack or (name.startswith(("rise", "fall")) and lo <= 0):
+        raise ConfigError(f"--bound {name}={lo:g}:{hi:g}: outside what the configuration "
+                          f"allows: {what}")
 
 
 # --------------------------------------------------------------------------- the objective
@@ -219,6 +243,21 @@ class ScheduleObjective:
     amplitude_scale_m: float = 1.0e-4
     penalty: float = 10.0
 
+    def __post_init__(self):
+        from dynamics import InductionLaw
+        from mrcal.config.study import Study
+
+        for name, kind in (("base", Study), ("space", ScheduleSpace),
+                           ("law", (InductionLaw, type(None)))):
+            if not isinstance(getattr(self, name), kind):
+                raise ConfigError(f"{name}: expected {getattr(kind, '__name__', 'InductionLaw')}"
+                                  f", got {type(getattr(self, name)).__name__}")
+        for name in ("force_cap_N", "amplitude_scale_m", "penalty"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                    not value > 0 or math.isnan(value):
+                raise ConfigError(f"{name}: expected a positive number, got {value!r}")
+
     @property
     def names(self):
         return self.space.names
@@ -233,7 +272,6 @@ class ScheduleObjective:
                                       "current.cases": "controlled"})
 
     def __call__(self, x):
-        from mrcal.config.schema import validate
         from mrcal.stages.simulate import RunStopped, SimulateOptions, simulate
         from mrcal.studies.table import support_peaks
 
@@ -245,8 +283,7 @@ class ScheduleObjective:
                 "status": "infeasible", "error": "ramps overlap or low >= high",
                 "wall_time_s": time.perf_counter() - start})
         try:
-            study = self.study(x)
-            validate(study)
+            study = self.study(x)  # validated by with_values, as the command line does
             runs = simulate(study, self.law, SimulateOptions(quick=self.quick))
         except ConfigError as error:
             return Evaluation(INFEASIBLE * 2.0, {"status": "infeasible", "error": str(error),
@@ -293,10 +330,19 @@ class OptimizeOptions:
     tol: float = 1e-3
 
     def __post_init__(self):
+        from mrcal.studies.executors import positive_integer
+
         for name in ("popsize", "maxiter"):
-            value = getattr(self, name)
-            if not isinstance(value, int) or value < 1:
-                raise ConfigError(f"--{name}: expected a positive integer, got {value!r}")
+            object.__setattr__(self, name, positive_integer(getattr(self, name), f"--{name}"))
+        object.__setattr__(self, "seed", positive_integer(self.seed, "--seed", low=0))
+        if isinstance(self.tol, bool) or not isinstance(self.tol, (int, float)) or \
+                not (math.isfinite(self.tol) and self.tol > 0):
+            raise ConfigError(f"tol: expected a positive number, got {self.tol!r}")
+
+    def evaluations(self, variables):
+        """The most run-ups of an optimisation over ``variables`` decision variables: scipy's
+        population (popsize x variables) in the first generation and in each of ``maxiter``."""
+        return self.popsize * variables * (self.maxiter + 1)
 
 
 class RecordingMap:
