@@ -137,3 +137,12 @@ def test_annotated_toml_marks_sources():
     text = Study.defaults(SCHEMA).to_toml()
     assert "clearance_mm = 2.5" in text
     assert "(paper)" in text and "(assumed)" in text and "[mm]" in text
+
+
+def test_every_unit_dimension_has_a_sanity_bound():
+    """A unit token added without its dimension's sanity magnitude would make every
+    configuration that uses it fail with a KeyError (the merge of the coil keys did)."""
+    from mrcal.config import units
+
+    dimensions = {dimension for dimension, _, _ in units.UNITS.values()}
+    assert dimensions <= set(units.SANE_MAGNITUDE)

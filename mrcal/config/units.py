@@ -73,7 +73,8 @@ SANE_MAGNITUDE = {
     "angular_speed": 1e5, "angular_acceleration": 1e9, "time": 1e6,
     "reluctance_offset": 1e9, "reluctance_slope": 1e13, "yield_coefficient": 1e10,
     "field_strength": 1e9, "current_density": 1e12, "angle": 1e3, "acceleration": 1e5,
-    "imbalance": 1e3,
+    "imbalance": 1e3, "inductance": 1e4, "resistance": 1e6, "voltage": 1e6, "flux": 1e3,
+    "temperature_celsius": 1e4,
 }
 
 
