@@ -48,6 +48,7 @@ def _fresh(code, cwd):
     return done.stdout
 
 
+@pytest.mark.slow  # tests/test_notebook.py runs the README's API example by default
 def test_notebook_matches_the_command_line_run(quick_run, tmp_path):
     # MPLBACKEND=svg: a backend the library would change if it called matplotlib.use("Agg")
     got = json.loads(_fresh(NOTEBOOK, tmp_path).strip().splitlines()[-1])

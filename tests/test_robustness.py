@@ -525,8 +525,22 @@ _DEFAULT_NEW = {"simulate-table-current-string", "simulate-table-B-times-1e300",
                 "simulate-nonlinear-without-calibration"}
 
 
+# of the earlier groups (the subcommand a case runs), the first few of each run by default and
+# the rest with -m slow, so that the default suite stays near five minutes on two cores
+_DEFAULT_PER_GROUP = 4
+
+
+def _runs_by_default(case, seen):
+    if case in NEW_SURFACES:
+        return case.id in _DEFAULT_NEW
+    group = case.id.split("-")[0]
+    seen[group] = seen.get(group, 0) + 1
+    return seen[group] <= _DEFAULT_PER_GROUP
+
+
 def _marked(cases):
-    return [case if case.id in _DEFAULT_NEW or case not in NEW_SURFACES
+    seen = {}
+    return [case if _runs_by_default(case, seen)
             else pytest.param(case, marks=pytest.mark.slow) for case in cases]
 
 
@@ -799,6 +813,7 @@ def test_a_standalone_simulate_leaves_no_file_of_an_earlier_simulate(tmp_path):
     assert list(summary["cases"]) == ["1A"]
 
 
+@pytest.mark.slow  # long: a faster test of the same class runs by default
 def test_a_standalone_mesh_leaves_no_file_of_an_earlier_calibrate(tmp_path):
     first = mrcal(("calibrate", "--quick", "-q", "--set", "sweep.quick_positions=2",
                    "--out", "out"), tmp_path, timeout=120)
@@ -819,6 +834,7 @@ def _wait_for(predicate, seconds):
     return False
 
 
+@pytest.mark.slow  # long: a faster test of the same class runs by default
 def test_sigterm_leaves_no_temporary_file_and_resume_completes(short_run, tmp_path):
     process = start(("run", *SHORT_RUN, "--out", "run"), tmp_path)
     time.sleep(2.0)
@@ -917,6 +933,7 @@ def test_resume_reruns_what_was_damaged(tamper, tampered_runs, short_run):
 
 # ---------------------------------------------------------------- two runs, one folder
 
+@pytest.mark.slow  # long: a faster test of the same class runs by default
 def test_a_second_run_into_a_busy_folder_is_refused(tmp_path):
     # three cases keep the first run busy for a few seconds more than the second's start-up
     first = start(("run", *SHORT_RUN, "--set", "current.cases=paper", "--out", "run"), tmp_path)
@@ -934,6 +951,7 @@ def test_a_second_run_into_a_busy_folder_is_refused(tmp_path):
     _assert_complete_run(tmp_path / "run")
 
 
+@pytest.mark.slow  # long: a faster test of the same class runs by default
 def test_a_stale_lock_of_a_killed_run_does_not_block(tmp_path):
     killed = start(("run", *SHORT_RUN, "--out", "run"), tmp_path)
     assert _wait_for(lambda: (tmp_path / "run").exists(), 30)
@@ -945,6 +963,7 @@ def test_a_stale_lock_of_a_killed_run_does_not_block(tmp_path):
     _assert_complete_run(tmp_path / "run")
 
 
+@pytest.mark.slow  # long: a faster test of the same class runs by default
 def test_a_stale_lock_of_a_killed_run_does_not_block_resume(tmp_path):
     killed = start(("run", *SHORT_RUN, "--out", "run"), tmp_path)
     assert _wait_for(lambda: (tmp_path / "run").exists(), 30)
@@ -979,6 +998,35 @@ def test_ctrl_c_during_start_up_is_one_line_without_traceback(delay_s, tmp_path)
     assert leftovers(tmp_path) == []
     if delay_s <= 0.4:  # stopped in start-up: nothing of the old folder may be rewritten yet
         assert changes(before, snapshot(tmp_path / "out")) == [] or outcome.status == 0
+
+
+def _console_script():
+    """The code pip writes into the ``mrcal`` console script, for the entry point that
+    pyproject.toml names (the same as an installed script, without needing the install)."""
+    import tomllib
+
+    target = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())
+    module, function = target["project"]["scripts"]["mrcal"].split(":")
+    return f"import sys\nfrom {module} import {function}\nsys.exit({function}())"
+
+
+@pytest.mark.parametrize("delay_s", [0.12, 0.25, 0.4])
+def test_ctrl_c_while_the_console_script_loads_is_one_line(delay_s, tmp_path):
+    """The console script, not only ``python -m mrcal``, ends a signal during its imports with
+    130 and one line (a script whose handlers came only with main() printed a traceback)."""
+    process = subprocess.Popen([sys.executable, "-c", _console_script(), "run", *SHORT_RUN,
+                                "--out", "out"], cwd=tmp_path, env=environment(),
+                               stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    time.sleep(delay_s)
+    interrupt(process)
+    outcome = finish(process, timeout=60)
+    if "init_import_site" in outcome.err:  # CPython itself was still starting: not mrcal's
+        return
+    assert not tracebacks(outcome), outcome.describe()
+    # a short run lasts seconds: the signal always comes before its end
+    assert outcome.status in (130, -signal.SIGINT), outcome.describe()
+    assert len(outcome.err_lines) <= 1 and leftovers(tmp_path) == [], outcome.describe()
 
 
 STAGE_NAMES = ("mesh", "calibrate", "compare", "campbell", "simulate")

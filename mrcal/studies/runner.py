@@ -182,7 +182,9 @@ def run_study(spec, out, executor, options=StudyOptions()):
     started = time.perf_counter()
     with executor:  # connected (and the folder checked) before the first file
         out.mkdir(parents=True, exist_ok=True)
-        executor.check_folder(out)
+        check_folder = getattr(executor, "check_folder", None)  # optional for a user's executor
+        if check_folder is not None:
+            check_folder(out)
         with result_folder(out, nested=False) as out:
             write_run_info(out, spec.base, options.argv)
             _remove_stale_points(out, {p for p, _, _ in resolved})
