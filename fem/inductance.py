@@ -63,12 +63,26 @@ def flux_linkage(problem, field):
     return total
 
 
+# relative tolerance of the tangent solve behind dPsi/dI: f1 . x is stationary in the energy
+# norm, so its error is about the square of the solve's, far below the 1e-9 checks of the tests
+DIFFERENTIAL_RTOL = 1e-8
+
+
 def differential_inductance(problem, field):
-    """dPsi/dI at ``field``: f1 . K_t^-1 f1 with Newton's tangent there, H/m or H."""
+    """dPsi/dI at ``field``: f1 . K_t^-1 f1 with Newton's tangent there, H/m or H.
+
+    With kept tangent factorisations (``problem.tangents``, a sweep), the last Newton step's
+    factorisation at this current preconditions conjugate gradients on the exact tangent: a
+    few iterations instead of one more factorisation per current.
+    """
     system = problem.system
     f1 = system.restrict(problem.load(1.0))
-    solve = problem.solver(problem.tangent_matrix(field), system.ordered)
-    return float(f1 @ solve(f1))
+    tangent = problem.tangent_matrix(field)
+    if problem.tangents is None:
+        return float(f1 @ problem.solver(tangent, system.ordered)(f1))
+    x = problem.tangents.solve((system, float(field.current)), tangent, f1, DIFFERENTIAL_RTOL,
+                               problem.solver, system.ordered)
+    return float(f1 @ x)
 
 
 def coil_inductance(problem, currents, fields=None):

@@ -61,3 +61,18 @@ def test_a_cold_cache_is_announced_once_and_a_warm_one_never(tmp_path, monkeypat
     monkeypatch.setattr(compiled_cache, "_announced", False)
     _cached(cache, ("kernel",))
     assert not compiled_cache.announce_compile(tmp_path)        # machine code there: loads
+
+
+def test_the_notice_comes_with_a_kernel_call_not_with_building_a_damper(monkeypatch, caplog):
+    """A refused command builds dampers while it validates, then stops: it must print its one
+    line only, so a cold cache is announced when a run-up or a vectorised force needs the
+    kernel, not when a damper is built (CI's fresh checkout printed it on refusals)."""
+    from dynamics.example import damper_example
+
+    monkeypatch.setattr(compiled_cache, "_announced", False)
+    monkeypatch.setattr(compiled_cache, "is_cold", lambda folder=None: True)
+    caplog.set_level("INFO", logger="dynamics")
+    damper = damper_example()
+    assert [r.message for r in caplog.records] == []
+    assert damper.compiled_support() is not None
+    assert [r.message for r in caplog.records] == [compiled_cache.COMPILE_NOTICE]

@@ -169,8 +169,6 @@ class ShortMRDamper:
         if self._onset_rule:      # its roots are refined: fewer samples away from contact
             samples[False] = self._samples(quadrature.ONSET_SAMPLES, layer)
         object.__setattr__(self, "_rules", (rule, samples, self._compiled_parameters()))
-        if self._rules[2] is not None:
-            compiled_cache.announce_compile()   # the first force call compiles: say so
 
     def _compiled_parameters(self):
         """The kernel's parameter vector (``kernel.MR_*``, then the laws' vectors), or None
@@ -214,6 +212,9 @@ class ShortMRDamper:
         arguments = self._kernel_arguments()
         if arguments is None or type(self).force is not ShortMRDamper.force:
             return None
+        # a run-up is about to call the kernel: say so if that compiles it (said here and on the
+        # vectorised path, not when a damper is merely built: a refused command builds them)
+        compiled_cache.announce_compile()
         return (kernel.MR_DAMPER, *arguments)
 
     def _kernel_arguments(self):
@@ -288,6 +289,7 @@ class ShortMRDamper:
         shape = arrays[0].shape
         flat = [np.ascontiguousarray(x).ravel() for x in arrays]
         fy, fz = np.empty(flat[0].size), np.empty(flat[0].size)
+        compiled_cache.announce_compile()
         if kernel.mr_forces(p, *rule, *flat, fy, fz) != kernel.OK:
             self._states(*flat)                              # raises, naming the state
         if shape == ():
