@@ -1544,3 +1544,31 @@ def test_a_signal_ends_a_dask_study_and_its_local_cluster(delay_s, tmp_path):
     _assert_interrupted(outcome, signal.SIGINT)
     # the cluster's processes are closed with a bounded timeout (5 s each)
     assert _wait_for(lambda: not processes_in(tmp_path), 15), "Dask workers left running"
+
+
+def test_a_signal_swallowed_by_a_callback_prints_no_traceback():
+    """A signal raised inside a callback that swallows it (importlib's module-lock weakref
+    while the command line loads: CI caught its "Exception ignored" traceback) is remembered
+    and raised again later, so its report is dropped; any other unraisable error still goes to
+    the hook that was there before."""
+    import types
+
+    from mrcal.io import interrupts
+
+    reported = []
+    previous_hook, sys.unraisablehook = sys.unraisablehook, reported.append
+    previous = interrupts.install()
+    try:
+        def report(error):
+            sys.unraisablehook(types.SimpleNamespace(
+                exc_type=type(error), exc_value=error, exc_traceback=None,
+                err_msg="Exception ignored in", object=None))
+
+        report(interrupts.Interrupted())
+        report(interrupts.Terminated())
+        assert reported == []
+        report(ValueError("a real error"))
+        assert [str(r.exc_value) for r in reported] == ["a real error"]
+    finally:
+        interrupts.restore(previous)
+        sys.unraisablehook = previous_hook

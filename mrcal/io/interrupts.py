@@ -40,11 +40,27 @@ def _raise(signum, frame):
 _TRACKER_NOTE = "ignore::UserWarning:multiprocessing.resource_tracker"
 
 
+_next_hook = sys.unraisablehook
+
+
+def _drop_swallowed_signal(unraisable):
+    """``sys.unraisablehook``: a signal raised inside a callback that swallows exceptions (a
+    weakref's, importlib's module lock's) is already remembered and raised again by
+    :func:`check`, so CPython's "Exception ignored ..." traceback of it is dropped; anything
+    else goes on to the hook that was there before."""
+    if isinstance(unraisable.exc_value, Interrupted):
+        return
+    _next_hook(unraisable)
+
+
 def install():
     """Both signals raise; returns the previous handlers, for :func:`restore`."""
+    global _next_hook
     _received.clear()
     if _TRACKER_NOTE not in sys.warnoptions:
         sys.warnoptions.append(_TRACKER_NOTE)
+    if sys.unraisablehook is not _drop_swallowed_signal:
+        _next_hook, sys.unraisablehook = sys.unraisablehook, _drop_swallowed_signal
     return {s: signal.signal(s, _raise) for s in SIGNALS}
 
 
