@@ -5,6 +5,7 @@ so a current of a few amperes is right to ~1e-8 A; the bounds below leave a fact
 """
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -219,9 +220,14 @@ def test_a_supply_below_r_i_is_refused_before_anything_is_written(tmp_path, caps
 
 @pytest.mark.slow
 def test_simulate_rl_on_the_realistic_rig(tmp_path):
-    assert main(["simulate", "--quick", "-q", "--config", "examples/realistic.toml", "--out",
-                 str(tmp_path), "--set", "current.dynamics=rl"]) == 0
-    assert "coil" in json.loads((tmp_path / "summary.json").read_text())
+    # the rig asks for nonlinear magnetics: simulate takes them from a calibration file
+    rig = str(Path(__file__).resolve().parents[1] / "examples" / "realistic.toml")
+    assert main(["calibrate", "--quick", "-q", "--config", rig, "--out",
+                 str(tmp_path / "cal")]) == 0
+    assert main(["simulate", "--quick", "-q", "--config", rig, "--out", str(tmp_path / "sim"),
+                 "--calibration", str(tmp_path / "cal" / "calibration.json"),
+                 "--set", "current.dynamics=rl"]) == 0
+    assert "coil" in json.loads((tmp_path / "sim" / "summary.json").read_text())
 
 
 def test_report_block_states_the_delay_and_the_peaks_side_by_side():
