@@ -27,6 +27,7 @@ from math import comb
 
 import numpy as np
 
+from dynamics.film.yield_stress import QuadraticYieldStress
 from dynamics import InductionLaw, ShortMRDamper
 from dynamics import damper_example as dynamics_example
 from dynamics.film import brute_force, kernel
@@ -38,7 +39,7 @@ STATE = (1.0e-3, 0.5e-3, 0.02, -0.05, 1.0)     # eccentric whirl, tau_y > 0, cav
 
 def example_damper(**changes):
     """The test-rig damper of the tests: R 35 mm, L 30 mm, c 2.5 mm, 0.3 Pa s, k_tau 2e4 Pa/T^2."""
-    parameters = dict(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3, k_tau=2e4,
+    parameters = dict(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3, yield_stress=QuadraticYieldStress(2e4),
                       law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
                       rheology=Bingham())
     parameters.update(changes)
@@ -643,7 +644,7 @@ class NumpyDamper:
         h = d.clearance - y[:, None] * cos - z[:, None] * sin
         hdot = -vy[:, None] * cos - vz[:, None] * sin
         b = np.asarray(current[:, None], dtype=float) / (d.law.X1 + d.law.X2 * h)
-        return h, d.k_tau * b * b, hdot
+        return h, d.yield_stress.tau_y(b), hdot
 
     def _ak(self, h, tau_y, hdot):
         return 2 * tau_y / h, (12 * self.d.viscosity) * np.abs(hdot) / (h * h * h)

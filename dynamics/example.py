@@ -177,10 +177,13 @@ def damper_example(law=None, model="bilinear", kappa=None):
     from dynamics.film.damper import ShortMRDamper
     from dynamics.film.law import InductionLaw
     from dynamics.film.rheology import rheology
+    from dynamics.film.yield_stress import QuadraticYieldStress
 
     fields = {f.name for f in dataclasses.fields(ShortMRDamper)}
     geometry = {k: v for k, v in values(DAMPER).items() if k in fields}
-    return ShortMRDamper(**geometry, **values(FLUID),
+    fluid = values(FLUID)
+    return ShortMRDamper(**geometry, viscosity=fluid["viscosity"],
+                         yield_stress=QuadraticYieldStress(fluid["k_tau"]),
                          law=InductionLaw.paper() if law is None else law,
                          rheology=rheology(model, KAPPA.value if kappa is None else kappa))
 

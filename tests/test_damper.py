@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from dynamics.film.yield_stress import QuadraticYieldStress
 from dynamics import DynamicsError, FilmContactError, InductionLaw, ShortMRDamper
 from dynamics.film import bingham, brute_force
 from dynamics.film.rheology import BilinearBingham, Bingham
@@ -13,7 +14,7 @@ OMEGA = 100.0                                 # rad/s
 
 
 def damper(**changes):
-    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA, k_tau=2e4,
+    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA, yield_stress=QuadraticYieldStress(2e4),
                       law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
                       rheology=Bingham())
     parameters.update(changes)
@@ -31,7 +32,7 @@ def random_states(n, seed):
 
 @pytest.mark.parametrize("eps", [0.1, 0.3, 0.5, 0.7, 0.9])
 def test_newtonian_pi_film_circular_centred_orbit(eps):
-    d = damper(k_tau=0.0, p_ambient=0.0, p_cavitation=0.0)
+    d = damper(yield_stress=QuadraticYieldStress(0.0), p_ambient=0.0, p_cavitation=0.0)
     fr, ft = d.force(eps * C, 0.0, 0.0, eps * C * OMEGA, 1.0)
     radial = -2 * ETA * R * L ** 3 * eps ** 2 * OMEGA / (C ** 2 * (1 - eps ** 2) ** 2)
     tangential = -np.pi * ETA * R * L ** 3 * eps * OMEGA / (2 * C ** 2 * (1 - eps ** 2) ** 1.5)
@@ -41,7 +42,7 @@ def test_newtonian_pi_film_circular_centred_orbit(eps):
 
 @pytest.mark.parametrize("eps", [0.1, 0.3, 0.5, 0.7, 0.9])
 def test_newtonian_full_film_circular_centred_orbit(eps):
-    d = damper(k_tau=0.0, p_cavitation=-1e12)
+    d = damper(yield_stress=QuadraticYieldStress(0.0), p_cavitation=-1e12)
     fy, fz = d.force(0.0, eps * C, -eps * C * OMEGA, 0.0, 1.0)      # the orbit seen at 90 deg
     tangential = -np.pi * ETA * R * L ** 3 * eps * OMEGA / (C ** 2 * (1 - eps ** 2) ** 1.5)
     assert -fy == pytest.approx(tangential, rel=1e-4)           # along the velocity (-1, 0)
@@ -108,9 +109,9 @@ def test_pressure_gradient_has_the_sign_of_the_squeeze_velocity():
 
 def test_tiny_yield_stress_is_continuous_with_newtonian():
     states = random_states(20, seed=3)
-    newtonian = damper(k_tau=0.0).force(*states)
+    newtonian = damper(yield_stress=QuadraticYieldStress(0.0)).force(*states)
     # k_tau B^2 ~ 1e-12 Pa: the force may differ only by O(tau_y) relative terms
-    tiny = damper(k_tau=1e-12).force(*states)
+    tiny = damper(yield_stress=QuadraticYieldStress(1e-12)).force(*states)
     np.testing.assert_allclose(tiny, newtonian, rtol=1e-9, atol=0)
 
 
@@ -152,7 +153,7 @@ def test_negative_current_gives_the_same_force():
 
 
 def test_linearised_damping_of_the_centred_full_film():
-    d = damper(k_tau=0.0, p_cavitation=-1e12)
+    d = damper(yield_stress=QuadraticYieldStress(0.0), p_cavitation=-1e12)
     stiffness, damping = d.linearised(0.0, 0.0, 1e-4, 0.0, 0.0)
     # short full film at the centre: F = -pi eta R L^3 / c^3 v
     np.testing.assert_allclose(damping, np.pi * ETA * R * L ** 3 / C ** 3 * np.eye(2), rtol=1e-6,
@@ -178,7 +179,7 @@ def test_nan_input_raises_naming_it(name):
 
 @pytest.mark.parametrize("field, value", [
     ("radius", 0.0), ("length", -1.0), ("clearance", 0.0), ("viscosity", 0.0),
-    ("k_tau", -1.0), ("p_cavitation", 2e5), ("rheology", "casson"),
+    ("yield_stress", 150.0), ("p_cavitation", 2e5), ("rheology", "casson"),
     ("nodes", 1), ("radius", float("nan")), ("law", None)])
 def test_bad_parameters_raise_naming_the_field(field, value):
     with pytest.raises(DynamicsError) as error:

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from dynamics.film.yield_stress import QuadraticYieldStress
 from dynamics import DynamicsError, InductionLaw, ShortMRDamper, defaults
 from dynamics.film.rheology import DEFAULT_KAPPA, RHEOLOGIES, BilinearBingham, Bingham, rheology
 
@@ -41,7 +42,7 @@ class Newtonian:
 
 
 def damper(rheology_, **changes):
-    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA, k_tau=2e4,
+    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA, yield_stress=QuadraticYieldStress(2e4),
                       law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
                       rheology=rheology_)
     parameters.update(changes)
@@ -77,8 +78,8 @@ def test_the_newtonian_class_equals_bingham_without_yield_stress():
     speed, heading = 10 ** rng.uniform(-3, 0, n), rng.uniform(0, 2 * np.pi, n)
     states = (e * np.cos(angle), e * np.sin(angle), speed * np.cos(heading),
               speed * np.sin(heading), np.ones(n))
-    newtonian = np.array(damper(Newtonian(), k_tau=0.0).force(*states))
-    bingham = np.array(damper(Bingham(), k_tau=0.0).force(*states))
+    newtonian = np.array(damper(Newtonian(), yield_stress=QuadraticYieldStress(0.0)).force(*states))
+    bingham = np.array(damper(Bingham(), yield_stress=QuadraticYieldStress(0.0)).force(*states))
     # the same film by two closed forms (the Bingham one reduces exactly at tau_y = 0)
     np.testing.assert_allclose(newtonian, bingham, rtol=1e-10, atol=1e-12 * np.abs(bingham).max())
 
@@ -104,7 +105,7 @@ def test_names_build_the_builtin_rheologies():
 
 
 def test_the_default_damper_is_the_command_lines_bilinear_film():
-    d = ShortMRDamper(radius=R, length=L, clearance=C, viscosity=ETA, k_tau=2e4,
+    d = ShortMRDamper(radius=R, length=L, clearance=C, viscosity=ETA, yield_stress=QuadraticYieldStress(2e4),
                       law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0)
     assert d.rheology == BilinearBingham(DEFAULT_KAPPA) and d.model == "bilinear"
     assert DEFAULT_KAPPA == defaults.KAPPA.value == 1e3

@@ -11,10 +11,11 @@ from dynamics.film.yield_stress import (MRF_132DG_VISCOSITY, QuadraticYieldStres
                                         TabulatedYieldStress, mrf_132dg)
 
 
-def test_the_default_law_is_k_tau_b_squared_and_changes_nothing():
+def test_the_example_law_is_k_tau_b_squared_and_an_equal_law_changes_nothing():
     damper = example.damper_example(model="bingham")
-    assert damper.yield_stress == QuadraticYieldStress(damper.k_tau)
-    explicit = dataclasses.replace(damper, yield_stress=QuadraticYieldStress(damper.k_tau))
+    k_tau = example.FLUID["k_tau"].value
+    assert damper.yield_stress == QuadraticYieldStress(k_tau)
+    explicit = dataclasses.replace(damper, yield_stress=QuadraticYieldStress(k_tau))
     state = (3e-4, -2e-4, 0.01, 0.02, 1.5)
     assert explicit.force(*state) == damper.force(*state)          # bitwise
     b = np.array([-1.0, 0.0, 0.5, 2.0])

@@ -57,7 +57,7 @@ def force(damper, y, z, vy, vz, current, n_phi=2000, n_z=401, chunk=200_000):
     for block in np.array_split(np.arange(n_phi), max(1, n_phi * n_z // chunk)):
         h = damper.clearance - y * np.cos(phi[block]) - z * np.sin(phi[block])
         hdot = -vy * np.cos(phi[block]) - vz * np.sin(phi[block])
-        tau_y = damper.k_tau * damper.law.B(h, current) ** 2
+        tau_y = damper.yield_stress.tau_y(damper.law.B(h, current))
         p = axial_pressure(h, tau_y, damper.viscosity, hdot, zz, damper.p_ambient,
                            damper.p_cavitation, damper.rheology.nu)
         load[block] = 2 * np.trapezoid(p - damper.p_ambient, zz, axis=1)

@@ -17,7 +17,7 @@ yield envelope; the force is set-valued there and its limit as |v| -> 0 depends 
 v. ``force`` returns 0 N at v = 0 exactly (the centre of the set, sign(0) = 0), and the pressure
 is p_A. The bilinear model (:class:`BilinearBingham`) is continuous there: F -> 0 linearly with v.
 
-Current: only B^2 enters (tau_y = k_tau B^2), so the sign of the current does not matter and a
+Current: the yield-stress law depends on |B| only (tau_y = k_tau B^2 for the paper's), so the sign of the current does not matter and a
 negative current is accepted: it gives the same force as its magnitude.
 
 Accuracy of the circumferential quadrature (``nodes`` = 16, the default), MEASURED as the worst
@@ -71,7 +71,6 @@ from dynamics.film import compiled_cache, kernel, quadrature
 from dynamics.errors import DynamicsError, FilmContactError
 from dynamics.film.law import InductionLaw
 from dynamics.film.rheology import BilinearBingham, Bingham, compiled_nu
-from dynamics.film.yield_stress import QuadraticYieldStress
 
 from dynamics.film.kernel import (GRADED_PANELS, NEAR_CONTACT, NEAR_SAMPLES,  # noqa: F401
                                   THIN_PANELS)
@@ -97,10 +96,12 @@ class ShortMRDamper:
         Radial clearance c (film thickness when centred), m.
     viscosity : float
         Dynamic viscosity eta of the MR fluid (plastic viscosity), Pa s.
-    k_tau : float
-        Yield-stress coefficient in tau_y = k_tau B^2, Pa/T^2 (>= 0).
     law : InductionLaw
         B(h, I), T.
+    yield_stress : YieldStressLaw
+        The fluid's yield-stress law, ``tau_y(B) -> Pa`` (:mod:`dynamics.film.yield_stress`):
+        ``QuadraticYieldStress(k_tau)``, the paper's tau_y = k_tau B^2, is one law among others
+        (a table, a commercial fluid's published curve, a user's class).
     p_ambient : float
         Pressure p_A at both ends, Pa.
     p_cavitation : float
@@ -119,28 +120,23 @@ class ShortMRDamper:
         (``quadrature.ONSET_RULE_NODES``; 2 ONSET_SAMPLES + 1 samples per half arc). The
         accuracy with 16 is measured in the module docstring: worst 7.7e-6 (Bingham) and 6.3e-6
         (bilinear).
-    yield_stress : object, optional
-        The fluid's yield-stress law, ``tau_y(B) -> Pa`` (:mod:`dynamics.film.yield_stress`);
-        default ``QuadraticYieldStress(k_tau)``, tau_y = k_tau B^2. A given law replaces k_tau.
     """
 
     radius: float
     length: float
     clearance: float
     viscosity: float
-    k_tau: float
     law: InductionLaw
+    yield_stress: object
     p_ambient: float
     p_cavitation: float
     rheology: object = field(default_factory=BilinearBingham)
     nodes: int = 16
-    yield_stress: object = None
     _rules: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         for name in ("radius", "length", "clearance", "viscosity"):
             _check_number(name, getattr(self, name), minimum=0.0, strict=True)
-        _check_number("k_tau", self.k_tau, minimum=0.0, strict=False)
         for name in ("p_ambient", "p_cavitation"):
             _check_number(name, getattr(self, name))
         if self.p_cavitation > self.p_ambient:
@@ -155,8 +151,6 @@ class ShortMRDamper:
             raise DynamicsError("nodes", f"must be an integer >= 2, got {self.nodes!r}")
         if not callable(getattr(self.law, "B", None)):
             raise DynamicsError("law", f"needs a method B(h, current), got {self.law!r}")
-        if self.yield_stress is None:
-            object.__setattr__(self, "yield_stress", QuadraticYieldStress(self.k_tau))
         if not callable(getattr(self.yield_stress, "tau_y", None)):
             raise DynamicsError("yield_stress", f"needs a method tau_y(B), got "
                                 f"{self.yield_stress!r}")

@@ -174,11 +174,9 @@ def effective_study(study):
 
 def build_damper(study, law):
     """The short MR damper of [damper] and [fluid] with the induction law ``law``."""
-    fluid = study.si("fluid")
     fluid_model = study.build("damper", RHEOLOGIES[study.si("damper")["model"]])
-    return study.build("damper", ShortMRDamper, viscosity=fluid_viscosity(study),
-                       k_tau=fluid["k_tau"], law=law, rheology=fluid_model,
-                       yield_stress=build_yield_stress(study))
+    return study.build("damper", ShortMRDamper, viscosity=fluid_viscosity(study), law=law,
+                       rheology=fluid_model, yield_stress=build_yield_stress(study))
 
 
 def build_cases(study, law, quick=False):
