@@ -45,9 +45,9 @@ def rigs(calibration=None, only=None):
 
 def run(study, law, model, case):
     """Wall and CPU time (s), result and peaks of one case with the film ``model``."""
-    from mrcal.config.schema.dynamics import build_cases
+    from mrcal.config.schema.dynamics import build_scenario
 
-    setup = build_cases(study.with_values({"damper.model": model}), law)
+    setup = build_scenario(study.with_values({"damper.model": model}), law)
     system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed,
                    setup.currents[case], setup.min_film)
     wall, cpu = time.perf_counter(), time.process_time()

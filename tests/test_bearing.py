@@ -23,10 +23,10 @@ from dynamics.rotor.rigid import RigidRotor, journal_motion
 from dynamics.rotor.runup import RunUp
 from mrcal.config import Study
 from mrcal.ross_export import EXTRA_HINT, require_ross, rigid_rotor_model
-from mrcal.stages.bearing import study_damper
+from mrcal.config.schema.dynamics import resolved_scenario
 
 STUDY = Study.default()
-DAMPER = study_damper(STUDY)
+DAMPER = resolved_scenario(STUDY).damper
 ROTOR = STUDY.build("rotor", RigidRotor)
 # the damper's stated accuracy is 1e-5 (Bingham) and 5e-5 (bilinear) relative at every
 # eccentricity (dynamics/film/damper.py); 1e-4 leaves twice that

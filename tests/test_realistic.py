@@ -17,7 +17,7 @@ import pytest
 import mrcal
 from dynamics import InductionLaw, example
 from dynamics.film.yield_stress import MRF_132DG_VISCOSITY
-from mrcal.config.schema.dynamics import build_cases, fluid_viscosity
+from mrcal.config.schema.dynamics import build_scenario, fluid_viscosity
 from mrcal.report.findings import findings
 from mrcal.stages.calibrate import CalibrateOptions, calibrate
 from mrcal.stages.simulate import simulate
@@ -44,13 +44,14 @@ def test_the_realistic_rig_is_the_documented_design():
 
 
 def test_the_fluid_caveat_describes_the_yield_stress_law_the_run_used():
+    from mrcal.config.schema.dynamics import resolved_scenario
     from mrcal.report.page import fluid_caveat
-    text = fluid_caveat(realistic(), None)
+    text = fluid_caveat(resolved_scenario(realistic()).summary(), None)
     # MRF-132DG's curve gives 28 kPa at 0.5 T (issue 21; 27.9 kPa on the table's 0.1 T rows,
     # whose zero-field row drops the fit's 0.14 kPa offset), not the paper rig's k_tau B^2
     assert "MRF-132DG" in text and "27.9 kPa at 0.5 T" in text and "k_tau" not in text
     assert "0.112 Pa s" in text
-    paper = fluid_caveat(mrcal.Study.default(), None)
+    paper = fluid_caveat(resolved_scenario(mrcal.Study.default()).summary(), None)
     assert "k_tau = 150 Pa/T²" in paper and "0.33 Pa s" in paper
 
 
@@ -62,7 +63,7 @@ def test_the_saved_configuration_shows_the_viscosity_the_run_used(tmp_path):
     assert saved.si("fluid")["viscosity"] == MRF_132DG_VISCOSITY == fluid_viscosity(study)
     # the run it describes is the same run
     assert fluid_viscosity(saved) == fluid_viscosity(study)
-    assert build_cases(saved, InductionLaw.paper()).damper.viscosity == MRF_132DG_VISCOSITY
+    assert build_scenario(saved, InductionLaw.paper()).damper.viscosity == MRF_132DG_VISCOSITY
 
 
 def _yield_force(damper, current):
@@ -82,7 +83,7 @@ def test_the_films_slip_at_the_low_current_and_hold_at_the_high_one(quick_law):
     # the premise of examples/realistic.toml, against the imbalance force at the forward
     # critical speed (the quick calibration's B differs from the full one's by 0.2 % here)
     study = realistic()
-    setup = build_cases(study, quick_law)
+    setup = build_scenario(study, quick_law)
     from mrcal.stages.simulate import critical_speeds
     critical = critical_speeds(setup)["forward_rad_per_s"][0]
     rotor = study.si("rotor")

@@ -7,10 +7,11 @@ import math
 import numpy as np
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 
 @dataclasses.dataclass(frozen=True)
-class PIAmplifier:
+class PIAmplifier(Summarised):
     """V = sat(Kp e + x), dx/dt = Ki e + (sat(u) - u) / T_t, e = I_command - I.
 
     The integral state x (V) is wound back (back-calculation, tracking time T_t = Kp / Ki) while
@@ -27,6 +28,9 @@ class PIAmplifier:
     output_bandwidth : float or None
         Corner frequency of the output stage, rad/s: dV/dt = w_a (sat(u) - V); None: V = sat(u).
     """
+
+    SUMMARY = {"proportional_gain": "V_per_A", "integral_gain": "V_per_A_s", "max_voltage": "V",
+               "output_bandwidth": "rad_per_s"}
 
     proportional_gain: float
     integral_gain: float

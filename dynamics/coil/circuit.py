@@ -11,6 +11,7 @@ import numpy as np
 from scipy.integrate import simpson
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 # Annealed copper, IEC 60028 (the International Annealed Copper Standard): resistivity
 # 1/58 ohm mm^2/m at 20 degC and temperature coefficient 0.00393 1/K at 20 degC.
@@ -64,7 +65,7 @@ class CopperWire:
 
 
 @dataclasses.dataclass(frozen=True)
-class Coil:
+class Coil(Summarised):
     """A coil circuit N dPsi/dt + R I = V.
 
     Parameters
@@ -76,6 +77,8 @@ class Coil:
     flux : ConstantInductance or TabulatedFluxLinkage
         The flux linkage per turn Psi(I), Wb.
     """
+
+    SUMMARY = {"turns": "", "resistance": "ohm", "flux": ""}
 
     turns: int
     resistance: float

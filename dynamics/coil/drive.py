@@ -16,6 +16,7 @@ from scipy.integrate import OdeSolution, solve_ivp
 from scipy.optimize import brentq
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 # state of the chain: coil current (A), the PI's integral (V), the output stage's voltage (V),
 # the current the fluid follows (A)
@@ -31,7 +32,7 @@ SUBSTEPS = 4
 
 
 @dataclasses.dataclass(frozen=True)
-class CoilDrive:
+class CoilDrive(Summarised):
     """A coil on a PI current amplifier, optionally behind a fluid lag.
 
     Parameters
@@ -41,6 +42,8 @@ class CoilDrive:
     fluid_lag : dynamics.coil.FluidLag or None
         None: the fluid follows the coil current at once.
     """
+
+    SUMMARY = {"coil": "", "amplifier": "", "fluid_lag": ""}
 
     coil: object
     amplifier: object

@@ -8,6 +8,7 @@ import dataclasses
 import math
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 # Published MR-fluid response: the fluid's own structuring time is of the order of a millisecond
 # and a damper's response a few ms once the circuit's is removed (Koo, Goncalves & Ahmadian 2006,
@@ -18,7 +19,7 @@ FLUID_RESPONSE_TIME = 2.0e-3  # s
 
 
 @dataclasses.dataclass(frozen=True)
-class FluidLag:
+class FluidLag(Summarised):
     """First-order lag of the fluid behind the coil current.
 
     Parameters
@@ -26,6 +27,8 @@ class FluidLag:
     time_constant : float
         tau, s (> 0).
     """
+
+    SUMMARY = {"time_constant": "s"}
 
     time_constant: float = FLUID_RESPONSE_TIME
 

@@ -12,10 +12,11 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 
 @dataclasses.dataclass(frozen=True)
-class ConstantInductance:
+class ConstantInductance(Summarised):
     """A linear coil: Psi = L I / N.
 
     Parameters
@@ -25,6 +26,8 @@ class ConstantInductance:
     turns : int
         Turns N; only sets the per-turn scale of Psi.
     """
+
+    SUMMARY = {"inductance": "H", "turns": ""}
 
     inductance: float
     turns: int
@@ -45,7 +48,7 @@ class ConstantInductance:
 
 
 @dataclasses.dataclass(frozen=True)
-class TabulatedFluxLinkage:
+class TabulatedFluxLinkage(Summarised):
     """Psi(I) through tabulated rows, odd in I, monotone cubic (PCHIP) between rows.
 
     PCHIP keeps Psi monotone and its slope continuous, so the differential inductance is
@@ -59,6 +62,8 @@ class TabulatedFluxLinkage:
     fluxes : sequence of float
         Flux linkage per turn at each current, Wb, from 0 and strictly increasing.
     """
+
+    SUMMARY = {"currents": "A", "fluxes": "Wb"}
 
     currents: tuple
     fluxes: tuple

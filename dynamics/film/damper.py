@@ -74,6 +74,7 @@ from dynamics.film.rheology import BilinearBingham, Bingham, compiled_nu
 
 from dynamics.film.kernel import (GRADED_PANELS, NEAR_CONTACT, NEAR_SAMPLES,  # noqa: F401
                                   THIN_PANELS)
+from dynamics.summary import Summarised
 
 _SCALARS = (float, int)    # Python numbers go to the one-state kernel as they are
 
@@ -83,7 +84,7 @@ PLUG_VISCOSITY = 1e-200   # Pa s, for plug_limit_forces: the viscous part of the
 
 
 @dataclass(frozen=True)
-class ShortMRDamper:
+class ShortMRDamper(Summarised):
     """A short MR squeeze-film damper with an induction law B(h, I).
 
     Parameters
@@ -121,6 +122,10 @@ class ShortMRDamper:
         accuracy with 16 is measured in the module docstring: worst 7.7e-6 (Bingham) and 6.3e-6
         (bilinear).
     """
+
+    SUMMARY = {"radius": "m", "length": "m", "clearance": "m", "viscosity": "Pa_s",
+               "p_ambient": "Pa", "p_cavitation": "Pa", "nodes": "", "rheology": "",
+               "yield_stress": "", "law": ""}
 
     radius: float
     length: float

@@ -32,6 +32,7 @@ import numpy as np
 from dynamics.defaults import KAPPA
 from dynamics.errors import DynamicsError
 from dynamics.film import bingham
+from dynamics.summary import Summarised
 
 DEFAULT_KAPPA = KAPPA.value
 """Default viscosity ratio kappa of the bilinear core (-): the command line's ``damper.kappa``
@@ -120,12 +121,14 @@ class _BinghamFamily:
         return None if changed else float(self.nu)
 
 @dataclasses.dataclass(frozen=True)
-class Bingham(_BinghamFamily):
+class Bingham(_BinghamFamily, Summarised):
     """The Bingham fluid of the paper: rigid below the yield stress (docs/theory.md §3).
 
     Its film force is set-valued at zero squeeze velocity (the film sticks), which makes a stiff
     integrator crawl; prefer :class:`BilinearBingham` for run-ups.
     """
+
+    SUMMARY = {"name": ""}
 
     name = "bingham"
     sticks = True
@@ -139,7 +142,7 @@ class Bingham(_BinghamFamily):
 
 
 @dataclasses.dataclass(frozen=True)
-class BilinearBingham(_BinghamFamily):
+class BilinearBingham(_BinghamFamily, Summarised):
     """Regularised Bingham fluid: below the yield stress it flows as a Newtonian fluid of
     viscosity kappa * eta (docs/theory.md §4); smooth in the velocity, for stiff integrators.
 
@@ -149,6 +152,8 @@ class BilinearBingham(_BinghamFamily):
         Viscosity ratio of the unyielded core to the yielded fluid (-), > 1; the force tends to
         the Bingham one at first order in 1 / kappa.
     """
+
+    SUMMARY = {"name": "", "kappa": ""}
 
     kappa: float = DEFAULT_KAPPA
     name = "bilinear"

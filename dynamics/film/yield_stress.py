@@ -16,10 +16,11 @@ import numpy as np
 
 from dynamics.errors import DynamicsError
 from dynamics.film.compiled_laws import STRESS_QUADRATIC, STRESS_TABLE, CompiledForm
+from dynamics.summary import Summarised
 
 
 @dataclasses.dataclass(frozen=True)
-class QuadraticYieldStress:
+class QuadraticYieldStress(Summarised):
     """tau_y = k_tau B^2, the paper's law (no saturation).
 
     Parameters
@@ -27,6 +28,8 @@ class QuadraticYieldStress:
     k_tau : float
         Pa/T^2 (>= 0).
     """
+
+    SUMMARY = {"name": "", "k_tau": "Pa_per_T2"}
 
     k_tau: float
     name = "quadratic"
@@ -50,7 +53,7 @@ class QuadraticYieldStress:
 
 
 @dataclasses.dataclass(frozen=True)
-class TabulatedYieldStress:
+class TabulatedYieldStress(Summarised):
     """tau_y(|B|) linear between the rows of a table, constant beyond its last row (saturation).
 
     Parameters
@@ -62,6 +65,8 @@ class TabulatedYieldStress:
     name : str
         The fluid's name, for the summary.
     """
+
+    SUMMARY = {"name": "", "inductions": "T", "stresses": "Pa"}
 
     inductions: tuple
     stresses: tuple

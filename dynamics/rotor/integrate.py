@@ -20,6 +20,7 @@ from dynamics import defaults
 from dynamics.errors import DynamicsError, FilmContactError
 from dynamics.rotor.rigid import journal_motion
 from dynamics.rotor.runup import check_film, damper_forces, jacobian, rhs
+from dynamics.summary import Summarised
 
 OUTPUT_THREADS = min(2, os.cpu_count() or 1)  # threads of the outputs' damper calls
 
@@ -54,7 +55,7 @@ class SolverStalled(IntegrationFailure):
 
 
 @dataclasses.dataclass(frozen=True)
-class IntegratorSettings:
+class IntegratorSettings(Summarised):
     """Numerical settings of the time integration; the defaults are the command line's
     (:mod:`dynamics.defaults`).
 
@@ -75,6 +76,9 @@ class IntegratorSettings:
         Budget of right-hand side evaluations; beyond it the run stops with an error instead of
         crawling (the pure Bingham film, which sticks, makes a stiff solver do that).
     """
+
+    SUMMARY = {"method": "", "rtol": "", "atol": "m", "record_interval": "s", "max_step": "s",
+               "max_rhs": ""}
 
     method: str = defaults.METHOD.value
     rtol: float = defaults.RTOL.value

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 
 def _table(field, xs, ys, increasing_name):
@@ -42,7 +43,7 @@ def _check_end(t_end):
 
 
 @dataclasses.dataclass(frozen=True)
-class ConstantSpeed:
+class ConstantSpeed(Summarised):
     """omega(t) = omega, epsilon = 0, phi_T = phi_T0 + omega t.
 
     Parameters
@@ -52,6 +53,8 @@ class ConstantSpeed:
     phi_T0 : float
         Angle of the imbalance at t = 0, rad.
     """
+
+    SUMMARY = {"omega": "rad_per_s"}
 
     omega: float
     phi_T0: float = 0.0
@@ -95,7 +98,7 @@ class ConstantSpeed:
 
 
 @dataclasses.dataclass(frozen=True)
-class SineRamp:
+class SineRamp(Summarised):
     """The paper's profile: omega_0, then a sine ramp to omega_1, then omega_1 (figure 11).
 
     With T = ramp_duration, tau = (t - ramp_start) / T in [0, 1] and d = omega_1 - omega_0:
@@ -118,6 +121,9 @@ class SineRamp:
     phi_T0 : float
         Angle of the imbalance at t = 0, rad.
     """
+
+    SUMMARY = {"omega_start": "rad_per_s", "omega_end": "rad_per_s", "ramp_start": "s",
+               "ramp_duration": "s"}
 
     omega_start: float
     omega_end: float
@@ -194,7 +200,7 @@ class SineRamp:
 
 
 @dataclasses.dataclass(frozen=True)
-class SpeedTable:
+class SpeedTable(Summarised):
     """omega(t) linear between the rows of a table (t_i, omega_i); constant outside it.
 
     epsilon is the slope of the segment (piecewise constant) and phi_T the exact integral of the
@@ -209,6 +215,8 @@ class SpeedTable:
     phi_T0 : float
         Angle of the imbalance at t = 0, rad.
     """
+
+    SUMMARY = {"times": "s", "omegas": "rad_per_s"}
 
     times: tuple
     omegas: tuple
@@ -277,8 +285,10 @@ class SpeedTable:
 
 
 @dataclasses.dataclass(frozen=True)
-class ConstantCurrent:
+class ConstantCurrent(Summarised):
     """I = current (A) at all times and speeds."""
+
+    SUMMARY = {"current": "A"}
 
     current: float
 
@@ -294,12 +304,14 @@ class ConstantCurrent:
 
 
 @dataclasses.dataclass(frozen=True)
-class CurrentVsSpeed:
+class CurrentVsSpeed(Summarised):
     """I(omega) linear between the rows of (omega_i, I_i); the end values outside the table.
 
     The paper's controlled case (figure 17) raises the current only while the rotor passes the
     critical speed: a table that is 1 A, then 2 A over a speed window, then 1 A again.
     """
+
+    SUMMARY = {"speeds": "rad_per_s", "currents": "A"}
 
     speeds: tuple
     currents: tuple
@@ -317,8 +329,10 @@ class CurrentVsSpeed:
 
 
 @dataclasses.dataclass(frozen=True)
-class CurrentVsTime:
+class CurrentVsTime(Summarised):
     """I(t) linear between the rows of (t_i, I_i); the end values outside the table."""
+
+    SUMMARY = {"times": "s", "currents": "A"}
 
     times: tuple
     currents: tuple

@@ -28,10 +28,11 @@ import math
 import numpy as np
 
 from dynamics.errors import DynamicsError
+from dynamics.summary import Summarised
 
 
 @dataclasses.dataclass(frozen=True)
-class RigidRotor:
+class RigidRotor(Summarised):
     """Mass, inertia, imbalance and supports of the rigid rotor.
 
     Parameters
@@ -49,6 +50,9 @@ class RigidRotor:
     cage_stiffness : tuple of float
         Radial stiffness k_i of each support's cage spring, N/m (one per support).
     """
+
+    SUMMARY = {"mass": "kg", "diametral_inertia": "kg_m2", "axial_inertia": "kg_m2",
+               "eccentricity": "m", "support_positions": "m", "cage_stiffness": "N_per_m"}
 
     mass: float
     diametral_inertia: float

@@ -4,6 +4,7 @@ coil's inductance against the clearance."""
 
 import numpy as np
 
+from mrcal.config.schema.magnetics import sweep_of
 from mrcal.report.canvas import subplots
 
 FIGURE_B = "induction_planar_vs_axisymmetric.png"
@@ -28,7 +29,7 @@ def figure_planar_vs_axisymmetric(calibration):
     eccentric points (the primary law), both concentric sweeps' points and each fitted law."""
     c = calibration
     fig, ax = subplots(figsize=(7.0, 4.6))
-    swept = tuple(c.study.si("sweep")["currents"])
+    swept = tuple(sweep_of(c.study).currents)
     h_line = np.linspace(c.table["film_thickness_m"].min(), c.table["film_thickness_m"].max(),
                          200)
     for k, current in enumerate(sorted({min(swept), max(swept)})):

@@ -50,7 +50,8 @@ def calibration_figures(calibration):
 
 def _swept(calibration):
     """The swept currents of the study (without the low currents of the nonlinear model), A."""
-    return tuple(calibration.study.si("sweep")["currents"])
+    from mrcal.config.schema.magnetics import sweep_of
+    return tuple(sweep_of(calibration.study).currents)
 
 
 def _panel_induction(ax, table, column, currents, title):
@@ -232,11 +233,12 @@ def figure_bh_curves(materials):
     return fig
 
 
-def run_currents(study):
-    """The coil currents the run-up holds: current.low_A and current.high_A, A (both even
-    when current.cases picks one: they bound the controlled table too)."""
-    current = study.si("current")
-    return tuple(sorted({float(current["low"]), float(current["high"])}))
+def run_currents(scenario):
+    """The coil currents the run-up holds, A: the low and the high current of the scenario
+    (:meth:`mrcal.Scenario.summary`; both even when current.cases picks one: they bound the
+    controlled table too)."""
+    levels = scenario["current_levels"]
+    return tuple(sorted({float(levels["low_A"]), float(levels["high_A"])}))
 
 
 def figure_run_currents(table, law, currents, clearance):

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dynamics.film.yield_stress import QuadraticYieldStress, TabulatedYieldStress
 from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
 from mrcal.report import findings as findings_module
@@ -49,9 +50,10 @@ class PaperFigure:
     caption: str
 
 
-def paper_figures(case_names):
-    """The report's figures in the paper's order; ``case_names`` are the run-up cases."""
-    low, high, controlled = (list(case_names) + ["", "", ""])[:3]
+def paper_figures(labels):
+    """The report's figures in the paper's order; ``labels`` are ``{case role: label}`` of the
+    run-up cases (the files are named by role, the captions by label)."""
+    low, high = labels.get("low", "low current"), labels.get("high", "high current")
     figures = [
         PaperFigure("fig4", "mesh/mesh.png", "Paper fig. 4: the damper cross-section, its "
                     "named regions and the P2 triangle mesh."),
@@ -99,20 +101,20 @@ def paper_figures(case_names):
         PaperFigure("fig12", "campbell/campbell.png",
                     "Paper fig. 12: Campbell diagram on the cage springs, with the forward and "
                     "backward critical speeds."),
-        PaperFigure("fig13", f"simulate/displacement_{low}.png",
+        PaperFigure("fig13", "simulate/displacement_low.png",
                     f"Paper fig. 13: horizontal displacement of the rotor centre, {low}."),
-        PaperFigure("fig14", f"simulate/displacement_{high}.png",
+        PaperFigure("fig14", "simulate/displacement_high.png",
                     f"Paper fig. 14: horizontal displacement of the rotor centre, {high}."),
-        PaperFigure("fig15", f"simulate/transmitted_force_B2_{low}.png",
+        PaperFigure("fig15", "simulate/transmitted_force_B2_low.png",
                     f"Paper fig. 15: damping force through damper B2, {low} (grey: the total "
                     "force into the foundation there, cage spring plus damper)."),
-        PaperFigure("fig16", f"simulate/transmitted_force_B2_{high}.png",
+        PaperFigure("fig16", "simulate/transmitted_force_B2_high.png",
                     f"Paper fig. 16: damping force through damper B2, {high} (grey: the total)."),
         PaperFigure("fig17", "simulate/current_vs_speed.png",
                     "Paper fig. 17: coil current against speed, every case."),
-        PaperFigure("fig18", f"simulate/displacement_{controlled}.png",
+        PaperFigure("fig18", "simulate/displacement_controlled.png",
                     "Paper fig. 18: horizontal displacement, controlled current."),
-        PaperFigure("force-controlled", f"simulate/transmitted_force_B2_{controlled}.png",
+        PaperFigure("force-controlled", "simulate/transmitted_force_B2_controlled.png",
                     "Damping force through damper B2 and the total, controlled current (no "
                     "figure in the paper)."),
         PaperFigure("overlay", "simulate/overlay.png",
@@ -205,10 +207,19 @@ def _compare_rows(compare):
                   f"{100 * r['relative_difference']:+.1f} %") for r in compare["rows"])
 
 
-def _finding_blocks(out, study, anchors):
-    from mrcal.config.schema.dynamics import run_speed_range
+def scenario_of_run(out, study):
+    """The resolved scenario of the run in ``out`` (:meth:`mrcal.Scenario.summary`), as
+    ``mrcal simulate`` recorded it in simulate/summary.json; for a run without run-ups, the
+    scenario the configuration resolves to."""
+    recorded = (read_json(out / "simulate" / "summary.json") or {}).get("scenario")
+    if recorded:
+        return recorded
+    from mrcal.config.schema.dynamics import resolved_scenario
+    return resolved_scenario(study).summary()
 
-    speed_range = run_speed_range(study)
+
+def _finding_blocks(out, scenario, anchors):
+    speed_range = tuple(scenario["speed_range_rad_per_s"])
     return [Heading("Findings", 2, "findings"),
             *[Finding(t, finding_target(t, anchors))
               for t in findings_module.findings(out, speed_range)]]
@@ -287,17 +298,28 @@ def law_of_summary(law):
     return PaperLaw(X1=law["X1_A_per_T"], X2=law["X2_A_per_T_m"])
 
 
-def fluid_caveat(study, summary):
-    """The sentence describing the fluid the run used: its yield-stress law (for the paper's
-    tau_y = k_tau B^2, against commercial fluids), its viscosity and the yield stresses the
-    run-up's law gives at the concentric film."""
-    from mrcal.config.schema.dynamics import build_yield_stress, fluid_viscosity
+def yield_stress_of_summary(summary):
+    """The yield-stress law a damper summary names (``yield_stress``), or None for a law the
+    report cannot rebuild (a user's class: the caveat then gives its name only)."""
+    kind = summary.get("kind")
+    if kind == "QuadraticYieldStress":
+        return QuadraticYieldStress(summary["k_tau_Pa_per_T2"])
+    if kind == "TabulatedYieldStress":
+        return TabulatedYieldStress(tuple(summary["inductions_T"]),
+                                    tuple(summary["stresses_Pa"]), summary.get("name", "table"))
+    return None
 
-    fluid, stress = study.si("fluid"), build_yield_stress(study)
-    eta = fluid_viscosity(study)
-    if fluid["yield_stress"] == "quadratic":
-        text = _quadratic_fluid(fluid["k_tau"])
-    else:
+
+def fluid_caveat(scenario, summary):
+    """The sentence describing the fluid the run used, from its scenario (summary.json's
+    ``scenario``): its yield-stress law (for the paper's tau_y = k_tau B^2, against commercial
+    fluids), its viscosity and the yield stresses the run-up's law gives at the concentric
+    film."""
+    damper = scenario["damper"]
+    stress = yield_stress_of_summary(damper["yield_stress"])
+    if isinstance(stress, QuadraticYieldStress):
+        text = _quadratic_fluid(stress.k_tau)
+    elif stress is not None:
         b, tau = np.asarray(stress.inductions), np.asarray(stress.stresses)
         half = float(stress.tau_y(np.array(0.5)))
         text = (f"**Fluid:** yield-stress law {stress.name} (τ_y(B) tabulated on {b.size} rows, "
@@ -305,13 +327,16 @@ def fluid_caveat(study, summary):
                 f"from {b[-1]:g} T on, where it saturates)")
         text += (", the published curve of a commercial fluid (dynamics/film/yield_stress.py "
                  "names its source)." if stress.name == "MRF-132DG" else ".")
-    text += f" Plastic viscosity {eta:.3g} Pa s."
+    else:
+        text = (f"**Fluid:** yield-stress law {damper['yield_stress'].get('name')!r} "
+                f"({damper['yield_stress'].get('kind')}, a law of the user's).")
+    text += f" Plastic viscosity {damper['viscosity_Pa_s']:.3g} Pa s."
     law = law_of_summary((summary or {}).get("law"))
-    if law:
-        c = study.si("damper")["clearance"]
-        current = study.si("current")
+    if law and stress is not None:
+        c = damper["clearance_m"]
+        levels = scenario["current_levels"]
         stresses = [f"{float(stress.tau_y(law.B(c, i))):.3g} Pa at {i:g} A"
-                    for i in (current["low"], current["high"])]
+                    for i in (levels["low_A"], levels["high_A"])]
         text += (f" At the concentric film (c = {1e3 * c:g} mm) the law of the run-up gives a "
                  f"yield stress of {' and '.join(stresses)}.")
     return text
@@ -364,13 +389,13 @@ def assumed_rows(study):
     return tuple(rows)
 
 
-def _caveat_blocks(out, study):
+def _caveat_blocks(out, study, scenario):
     calibration = read_json(out / "calibrate" / "calibration.json")
     summary = read_json(out / "simulate" / "summary.json")
     assumed = assumed_rows(study)
     return [Heading("Caveats", 2, "caveats"),
             Paragraph(saturation_caveat(calibration, study)),
-            Paragraph(fluid_caveat(study, summary)),
+            Paragraph(fluid_caveat(scenario, summary)),
             Heading("Criteria of the findings", 3, "criteria"),
             Table(("finding", "criterion"), criteria_rows(summary)),
             Heading("Assumed values", 3, "assumed"),
@@ -386,12 +411,12 @@ def _caveat_blocks(out, study):
 SATURATION_FIGURES = ("bh-curves", "saturation", "b-of-i", "b-at-run")
 
 
-def _figure_blocks(out, figures, study=None):
+def _figure_blocks(out, figures, scenario=None):
     """Figure blocks of the files that exist, with the tables the text refers to."""
     present = [f for f in figures if (out / f.file).exists()]
     by_anchor = {f.anchor: Figure(out / f.file, f.caption, f.anchor) for f in present}
     saturation = (("Saturation", "sec-saturation", SATURATION_FIGURES,
-                   lambda out: saturation_blocks(out, study)),) \
+                   lambda out: saturation_blocks(out, scenario)),) \
         if any(a in by_anchor for a in SATURATION_FIGURES) else ()
     sections = (
         ("Mesh and cross-section", "sec-mesh", ("fig4", "fig4-film"), _mesh_text),
@@ -419,7 +444,7 @@ def _figure_blocks(out, figures, study=None):
     return blocks
 
 
-def saturation_blocks(out, study=None):
+def saturation_blocks(out, scenario=None):
     """The saturation story's text: the curves and their knees, where the steel saturates, and
     what the run-up's currents give at its clearance (from calibration.json and its law)."""
     path = out / "calibrate" / "calibration.json"
@@ -435,15 +460,16 @@ def saturation_blocks(out, study=None):
             "permeability B/(mu0 H) has fallen to half its initial value). The paper's linear "
             "model is each curve's initial slope; below the knees both agree, above them the "
             "saturating FEM gives less induction than the linear model.")
-    if study is not None:
+    if scenario is not None:
         from dynamics.film.law import InductionLaw
         from mrcal.report.calibration_figures import run_currents
-        law, c = InductionLaw.from_json(path), study.si("damper")["clearance"]
+        law, c = InductionLaw.from_json(path), scenario["damper"]["clearance_m"]
+        currents = run_currents(scenario)
         fluid = knees.get("mr_fluid")
         at = ", ".join(f"{i:g} A: {float(law.B(c, i)):.3g} T"
                        + (f" ({100 * float(law.B(c, i)) / fluid:.0f} % of the fluid's knee)"
-                          if fluid else "") for i in run_currents(study))
-        text += (f" The run-up holds the currents {', '.join(f'{i:g} A' for i in run_currents(study))}"
+                          if fluid else "") for i in currents)
+        text += (f" The run-up holds the currents {', '.join(f'{i:g} A' for i in currents)}"
                  f"; at its clearance of {c * 1e3:g} mm the law gives {at}.")
     return [Paragraph(text)]
 
@@ -629,22 +655,23 @@ def _config_blocks(study):
 
 
 def draw_report_figures(study, out):
-    """Figures the report draws from the configuration itself: fig. 10, the rotor, and, with
-    a saturating calibration, the run-up's currents on it (they are not inputs of the
-    calibrate stage, so its folder cannot hold that figure)."""
+    """Figures the report draws from the run's scenario: fig. 10, the rotor, and, with a
+    saturating calibration, the run-up's currents on it (they are not inputs of the calibrate
+    stage, so its folder cannot hold that figure)."""
     from mrcal.report.runup_figures import figure_rotor
     outputs = study.si("outputs")
     if not outputs["figures"]:
         return
-    fig = figure_rotor(study.si("rotor"), study.si("damper"))
+    scenario = scenario_of_run(out, study)
+    fig = figure_rotor(scenario["rotor"], scenario["damper"])
     save_figure(fig, out / REPORT_FOLDER / "fig10_rotor.png", dpi=int(outputs["dpi"]))
-    fig = saturation_figure(study, out)
+    fig = saturation_figure(scenario, out)
     if fig is not None:
         save_figure(fig, out / REPORT_FOLDER / "saturation_at_run_currents.png",
                     dpi=int(outputs["dpi"]))
 
 
-def saturation_figure(study, out):
+def saturation_figure(scenario, out):
     """The run-up's currents on a saturating calibration of ``out/calibrate``, or None."""
     from dynamics.film.law import InductionLaw
     from mrcal.report.calibration_figures import figure_run_currents, run_currents
@@ -652,8 +679,8 @@ def saturation_figure(study, out):
     if "tabulated_law" not in (read_json(path) or {}):
         return None
     return figure_run_currents(read_csv(out / "calibrate" / "induction.csv"),
-                               InductionLaw.from_json(path), run_currents(study),
-                               study.si("damper")["clearance"])
+                               InductionLaw.from_json(path), run_currents(scenario),
+                               scenario["damper"]["clearance_m"])
 
 
 def report_blocks(study, out, records, quick=False):
@@ -661,8 +688,8 @@ def report_blocks(study, out, records, quick=False):
     from mrcal.config.schema.dynamics import effective_study
     study = effective_study(study)      # the values the run used (config.toml shows the same)
     stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-    summary = read_json(out / "simulate" / "summary.json") or {}
-    figures = paper_figures(summary.get("cases", {}))
+    scenario = scenario_of_run(out, study)
+    figures = paper_figures({role: case["label"] for role, case in scenario["cases"].items()})
     anchors = {f.anchor for f in figures if (out / f.file).exists()}
     blocks = [Heading("mrcal study report", 1),
               Paragraph(f"mrcal {__version__}, written {stamp}"
@@ -670,9 +697,9 @@ def report_blocks(study, out, records, quick=False):
                         + f". Output folder `{out}`.")]
     blocks += _verdict_blocks(out)
     blocks += [Contents()]
-    blocks += _finding_blocks(out, study, anchors)
-    blocks += _caveat_blocks(out, study)
-    blocks += _figure_blocks(out, figures, study)
+    blocks += _finding_blocks(out, scenario, anchors)
+    blocks += _caveat_blocks(out, study, scenario)
+    blocks += _figure_blocks(out, figures, scenario)
     blocks += [Heading("Files of the run", 2, "files"),
                Paragraph("Relative links: they work while this page sits in its run folder."),
                Links(file_links(out))]

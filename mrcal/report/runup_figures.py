@@ -14,8 +14,9 @@ from mrcal.report.canvas import subplots
 
 UM = 1e6  # m -> µm on the axes
 
-# Paper figure of each per-case plot, by the case's role (low current, high current, controlled).
-PAPER_NUMBER = {"displacement": (13, 14, 18), "transmitted_force_B2": (15, 16, None)}
+# Paper figure of each per-case plot, by the case's role.
+PAPER_NUMBER = {"displacement": {"low": 13, "high": 14, "controlled": 18},
+                "transmitted_force_B2": {"low": 15, "high": 16}}
 # (file stem, column, scale, y label, title, second line (column, scale, legend) or None). Figs.
 # 15-16 plot what the paper plots, the damping force through damper B2 (on the foundation: minus
 # the film force on the journal), with the total force into the foundation there (cage spring
@@ -32,45 +33,37 @@ ORBIT_SPEED_FRACTIONS = (0.6, 1.0, 1.5)
 ORBIT_COLUMNS = ("journal_y_B2_m", "journal_z_B2_m")  # the journal in the damper at B2
 
 
-def case_roles(names):
-    """``{case name: role index}`` for the paper's three cases (low, high, controlled), else {}."""
-    names = list(names)
-    if len(names) == 3 and names[2] == "controlled":
-        return {name: k for k, name in enumerate(names)}
-    return {}
-
-
-def runup_figures(columns, critical_speeds):
+def runup_figures(columns, critical_speeds, labels=None):
     """``{file name: Figure}``: the paper's figures 11, 13-18 for the cases, the overlay, orbits.
 
     Parameters
     ----------
     columns : dict
-        ``{case name: output columns}`` (SI, as :func:`dynamics.rotor.integrate.outputs`).
+        ``{case role: output columns}`` (SI, as :func:`dynamics.rotor.integrate.outputs`);
+        the roles ``low``, ``high``, ``controlled`` are the paper's figures 13-16 and 18.
     critical_speeds : dict
         ``forward_rad_per_s`` and ``backward_rad_per_s`` lists (rad/s) marked on the overlay.
+    labels : dict, optional
+        ``{case role: display label}`` (``"1 A"``) for titles and legends; default the roles.
     """
+    labels = {name: (labels or {}).get(name, name) for name in columns}
+    shown = {labels[name]: col for name, col in columns.items()}
     figures = {"speed.png": figure_speed(next(iter(columns.values())))}
-    roles = case_roles(columns)
     for stem, key, scale, ylabel, title, second in QUANTITIES:
         lines = [(key, scale)] + ([second[:2]] if second else [])
         limit = 1.05 * max(np.abs(col[k] * f).max() for col in columns.values()
                            for k, f in lines if k in col)
         for name, col in columns.items():
-            number = PAPER_NUMBER[stem][roles[name]] if name in roles else None
+            number = PAPER_NUMBER[stem].get(name)
+            paper = f" (paper fig. {number})" if number else ""
             figures[f"{stem}_{name}.png"] = figure_case(col, key, scale, limit, ylabel,
-                                                        _title(title, name, number), second)
-    figures["current_vs_speed.png"] = figure_current(columns)
-    figures["overlay.png"] = figure_overlay(columns, critical_speeds)
-    orbits = figure_orbits(columns, critical_speeds)
+                                                        f"{title}: {labels[name]}{paper}", second)
+    figures["current_vs_speed.png"] = figure_current(shown)
+    figures["overlay.png"] = figure_overlay(shown, critical_speeds)
+    orbits = figure_orbits(shown, critical_speeds)
     if orbits is not None:
         figures["orbits.png"] = orbits
     return figures
-
-
-def _title(text, case, number):
-    paper = f" (paper fig. {number})" if number else ""
-    return f"{text}: {case.replace('A', ' A') if case[:-1].replace('.', '').isdigit() else case}{paper}"
 
 
 def figure_case(col, key, scale, limit, ylabel, title, second=None):
@@ -203,14 +196,16 @@ def figure_rotor(rotor, damper):
     Parameters
     ----------
     rotor : dict
-        SI values of [rotor]: ``mass``, ``support_positions`` (m from the centre of gravity),
-        ``cage_stiffness`` (N/m), ``eccentricity`` (m).
+        The rotor's summary (:meth:`dynamics.RigidRotor.summary`, as the scenario in
+        summary.json has it): ``mass_kg``, ``support_positions_m`` (from the centre of
+        gravity), ``cage_stiffness_N_per_m``, ``eccentricity_m``.
     damper : dict
-        SI values of [damper]: ``radius``, ``length``, ``clearance`` (m).
+        The damper's summary (:meth:`dynamics.ShortMRDamper.summary`): ``radius_m``,
+        ``length_m``, ``clearance_m``.
     """
     fig, ax = subplots(figsize=(8.5, 4.8))
-    supports = np.asarray(rotor["support_positions"], dtype=float) * 1e3
-    stiffness = np.broadcast_to(np.asarray(rotor["cage_stiffness"], dtype=float), supports.shape)
+    supports = np.asarray(rotor["support_positions_m"], dtype=float) * 1e3
+    stiffness = np.broadcast_to(np.asarray(rotor["cage_stiffness_N_per_m"], dtype=float), supports.shape)
     span = supports.max() - supports.min()
     ends = (supports.min() - 0.15 * span, supports.max() + 0.15 * span)
     shaft = 0.04 * span
@@ -221,7 +216,7 @@ def figure_rotor(rotor, damper):
         ax.add_patch(Rectangle((x - 0.02 * span, -disc / 2), 0.04 * span, disc, color="0.3"))
     ax.add_patch(Rectangle((0, 0), 0, 0, color="0.3", label="discs (schematic)"))
     ax.add_patch(Circle((0, 0), 0.03 * span, facecolor="w", edgecolor="k", zorder=5))
-    ax.plot([0], [0], "k+", ms=9, zorder=6, label=f"centre of gravity, m = {rotor['mass']:g} kg")
+    ax.plot([0], [0], "k+", ms=9, zorder=6, label=f"centre of gravity, m = {rotor['mass_kg']:g} kg")
     for k, (x, k_cage) in enumerate(zip(supports, stiffness)):
         _draw_support(ax, x, shaft, span, f"B{k + 1}", k_cage, damper, first=(k == 0))
         ax.annotate("", (x, 0.32 * span), (0, 0.32 * span),
@@ -234,7 +229,7 @@ def figure_rotor(rotor, damper):
     ax.set_yticks([])
     ax.set_xlabel("axial position from the centre of gravity [mm]")
     ax.set_title(f"Rotor on two MR squeeze-film dampers (paper fig. 10); imbalance "
-                 f"eccentricity {rotor['eccentricity'] * 1e3:g} mm", fontsize=9)
+                 f"eccentricity {rotor['eccentricity_m'] * 1e3:g} mm", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3)
     return fig
 
@@ -253,8 +248,8 @@ def _draw_support(ax, x, shaft, span, name, k_cage, damper, first):
             label="cage spring" if first else None)
     mid = 0.5 * (y0 + y1)
     ax.plot([damper_x, damper_x], [y0, mid + 0.03 * span], color="#2f6f3f", lw=1.2,
-            label=(f"MR squeeze-film damper: R = {damper['radius'] * 1e3:g} mm, "
-                   f"L = {damper['length'] * 1e3:g} mm, c = {damper['clearance'] * 1e3:g} mm")
+            label=(f"MR squeeze-film damper: R = {damper['radius_m'] * 1e3:g} mm, "
+                   f"L = {damper['length_m'] * 1e3:g} mm, c = {damper['clearance_m'] * 1e3:g} mm")
             if first else None)
     ax.plot([damper_x - 0.02 * span, damper_x + 0.02 * span], [mid + 0.03 * span] * 2,
             color="#2f6f3f", lw=1.2)

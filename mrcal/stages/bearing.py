@@ -17,9 +17,9 @@ import numpy as np
 
 from dynamics.errors import DynamicsError
 from dynamics.film.coefficients import orbit_coefficients, perturbation_coefficients
-from dynamics.rotor.rigid import RigidRotor
 from mrcal.calibration.record import load_law
-from mrcal.config.schema.dynamics import build_damper, build_law
+from mrcal.config.schema.bearing import bearing_grid_of
+from mrcal.config.schema.dynamics import resolved_scenario
 from mrcal.io.folder import result_folder
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.provenance import write_run_info
@@ -63,6 +63,7 @@ class BearingMap:
     """
 
     study: object
+    scenario: object
     speeds: np.ndarray
     orbits: np.ndarray
     currents: np.ndarray
@@ -74,7 +75,7 @@ class BearingMap:
     def columns(self):
         """bearing.csv: one row per (speed, orbit, current), SI units in the names."""
         w, r, i = np.meshgrid(self.speeds, self.orbits, self.currents, indexing="ij")
-        clearance = self.study.si("damper")["clearance"]
+        clearance = self.scenario.damper.clearance
         return {"speed_rad_per_s": w.ravel(), "orbit_radius_m": r.ravel(),
                 "orbit_to_clearance": r.ravel() / clearance, "current_A": i.ravel(),
                 "film_stiffness_N_per_m": self.stiffness.ravel(),
@@ -86,7 +87,7 @@ class BearingMap:
             return None
         e, i = np.meshgrid(self.orbits, self.currents, indexing="ij")
         columns = {"eccentricity_y_m": e.ravel(),
-                   "eccentricity_to_clearance": e.ravel() / self.study.si("damper")["clearance"],
+                   "eccentricity_to_clearance": e.ravel() / self.scenario.damper.clearance,
                    "current_A": i.ravel()}
         for kind, unit in (("stiffness", "N_per_m"), ("damping", "N_s_per_m")):
             values = self.perturbation[kind]
@@ -97,9 +98,8 @@ class BearingMap:
 
     def summary(self):
         """bearing.json: the film, the cage springs, the grid and what the numbers mean."""
-        rotor = self.study.si("rotor")
-        return {"damper_model": self.study.si("damper")["model"],
-                "cage_stiffness_N_per_m": list(rotor["cage_stiffness"]),
+        return {"damper_model": self.scenario.damper.model,
+                "cage_stiffness_N_per_m": list(self.scenario.rotor.cage_stiffness),
                 "speeds_rad_per_s": self.speeds, "orbit_radii_m": self.orbits,
                 "currents_A": self.currents,
                 "largest_phase_spread": float(self.spread.max()),
@@ -114,7 +114,7 @@ class BearingMap:
 
         fig, (top, bottom) = subplots(2, 1, figsize=(7, 7), sharex=True)
         styles = ("-", "--", "-.", ":")
-        clearance = self.study.si("damper")["clearance"]
+        clearance = self.scenario.damper.clearance
         for k, current in enumerate(self.currents):
             colour = f"C{k % 10}"
             for j, radius in enumerate(self.orbits):
@@ -146,11 +146,6 @@ class BearingMap:
                 save_figure(self.figure(), folder / "bearing.png", dpi=int(outputs["dpi"]))
 
 
-def study_damper(study, law=None):
-    """The study's MR damper with ``law`` (default: the [damper] X1, X2)."""
-    return build_damper(study, build_law(study) if law is None else law)
-
-
 def bearing_coefficients(study, law=None, speeds=None, orbits=None, currents=None):
     """The coefficient map of ``study``'s film; writes no file.
 
@@ -170,15 +165,16 @@ def bearing_coefficients(study, law=None, speeds=None, orbits=None, currents=Non
     -------
     BearingMap
     """
-    b, damper = study.si("bearing"), study_damper(study, law)
-    speeds = np.atleast_1d(np.asarray(b["speeds"] if speeds is None else speeds, dtype=float))
-    orbits = np.atleast_1d(np.asarray(np.asarray(b["orbit_ratios"]) * damper.clearance
+    grid, scenario = bearing_grid_of(study), resolved_scenario(study, law)
+    damper = scenario.damper
+    speeds = np.atleast_1d(np.asarray(grid.speeds if speeds is None else speeds, dtype=float))
+    orbits = np.atleast_1d(np.asarray(np.asarray(grid.orbit_ratios) * damper.clearance
                                       if orbits is None else orbits, dtype=float))
-    currents = np.atleast_1d(np.asarray(b["currents"] if currents is None else currents,
+    currents = np.atleast_1d(np.asarray(grid.currents if currents is None else currents,
                                         dtype=float))
     oc = orbit_coefficients(damper, orbits[None, :, None], speeds[:, None, None],
                             currents[None, None, :])
-    return BearingMap(study, speeds, orbits, currents, oc.stiffness, oc.damping, oc.spread,
+    return BearingMap(study, scenario, speeds, orbits, currents, oc.stiffness, oc.damping, oc.spread,
                       _perturbation(damper, orbits, currents))
 
 
@@ -226,9 +222,10 @@ def ross_bearing(study, orbit, current, speeds, node=0, support=0, law=None, tag
         ROSS is not installed (the message names the extra).
     """
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    oc = orbit_coefficients(study_damper(study, law), np.broadcast_to(orbit, speeds.shape),
-                            speeds, current)
-    cage = study.build("rotor", RigidRotor).cage_stiffness[support]
+    scenario = resolved_scenario(study, law)
+    oc = orbit_coefficients(scenario.damper, np.broadcast_to(orbit, speeds.shape), speeds,
+                            current)
+    cage = scenario.rotor.cage_stiffness[support]
     return bearing_element(node, cage + oc.stiffness, oc.damping, speeds, tag)
 
 

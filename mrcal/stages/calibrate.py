@@ -26,10 +26,9 @@ from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fi
 from mrcal.calibration.inductance import CoilFlux, SweepInductance, carrying_coil_flux
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing
-from mrcal.config.schema.coil import mean_turn_length
 from mrcal.config.schema.drawing import check_sweepable
-from mrcal.config.schema.magnetics import (geometry_of, is_axisymmetric, materials_of,
-                                           spacing_of, sweep_of)
+from mrcal.config.schema.magnetics import (geometry_of, is_axisymmetric, material_choices_of,
+                                           materials_of, spacing_of, sweep_of, winding_of)
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import record_written, result_folder
 from mrcal.io.notebook import Displayed, inline
@@ -144,14 +143,13 @@ class Calibration(Displayed):
         """Psi(I) of the whole coil for the R-L drive (mrcal.calibration.inductance.CoilFlux):
         the axisymmetric concentric sweep's when there is one, else the planar estimate; None
         for a planar drawing (no turn length is known)."""
-        turns = int(self.study.si("geometry")["turns"])
+        turns, turn_length = winding_of(self.study)
         if self.concentric:
             return CoilFlux.axisymmetric(self.concentric["axisymmetric"].inductance, turns)
         if isinstance(self.section, Drawing):
             return None if self.inductance.per_unit_length else CoilFlux.first_position(
                 self.inductance, self.section.clearance, turns)
-        return CoilFlux.planar(self.inductance, mean_turn_length(self.study.si("geometry")),
-                               self.section.clearance, turns)
+        return CoilFlux.planar(self.inductance, turn_length, self.section.clearance, turns)
 
     @property
     def record(self):
@@ -292,7 +290,7 @@ def _mesh_record(calibration):
 def _materials_record(calibration):
     """Materials, peak |B| (both models) and, with saturating materials, the linear range,
     the linear reference fit, the Newton iterations and the tabulated law."""
-    c, values = calibration, calibration.study.si("materials")
+    c, values = calibration, material_choices_of(calibration.study)
     linearised = c.materials.linearised()
     record = {
         "materials": {"model": values["model"],
@@ -407,8 +405,8 @@ def _coil_flux_record(calibration):
     clearance = c.section.clearance
     record = flux.record(clearance)
     if c.concentric:
-        planar = CoilFlux.planar(c.inductance, mean_turn_length(c.study.si("geometry")),
-                                 clearance, flux.turns).record(clearance)
+        planar = CoilFlux.planar(c.inductance, winding_of(c.study)[1], clearance,
+                                 flux.turns).record(clearance)
         record["planar_estimate"] = {k: planar[k] for k in ("source", "apparent_H")}
     return {"coil_flux": record}
 

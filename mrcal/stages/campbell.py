@@ -13,7 +13,7 @@ import numpy as np
 
 from dynamics.rotor.campbell import campbell as free_campbell
 from dynamics.rotor.campbell import locked_campbell
-from dynamics.rotor.rigid import RigidRotor
+from mrcal.config.schema.dynamics import resolved_scenario
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.folder import result_folder
 from mrcal.io.notebook import Displayed, inline
@@ -36,11 +36,14 @@ class CampbellResult(Displayed):
     Attributes
     ----------
     study : mrcal.config.Study
+    scenario : mrcal.Scenario
+        The resolved scenario the diagrams are of (its rotor, speeds and speed range).
     free, locked : dynamics.rotor.campbell.CampbellDiagram
         On the cage springs, and on the rolling bearings only (locked films).
     """
 
     study: object
+    scenario: object
     free: object
     locked: object
 
@@ -69,8 +72,7 @@ class CampbellResult(Displayed):
 
     def figure(self):
         """The Campbell diagram (paper fig. 12) as a matplotlib Figure."""
-        from mrcal.config.schema.dynamics import run_speed_range
-        return inline(_figure(self.free, run_speed_range(self.study)))
+        return inline(_figure(self.free, self.scenario.speed_range))
 
     def plot(self):
         """The Campbell diagram (paper fig. 12), a matplotlib Figure (same as :meth:`figure`)."""
@@ -78,7 +80,7 @@ class CampbellResult(Displayed):
 
     def rotor_figure(self):
         """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
-        return rotor_figure(self.study)
+        return rotor_figure(self.scenario)
 
     def _headline(self):
         return "critical speeds: " + ", ".join(
@@ -105,16 +107,10 @@ class CampbellResult(Displayed):
                             dpi=int(outputs["dpi"]))
 
 
-def rotor_figure(study):
-    """Paper fig. 10 of ``study``: the rotor drawn from its [rotor] and [damper] values."""
+def rotor_figure(scenario):
+    """Paper fig. 10 of ``scenario``: its rotor and damper drawn to scale."""
     from mrcal.report.runup_figures import figure_rotor
-    return inline(figure_rotor(study.si("rotor"), study.si("damper")))
-
-
-def campbell_speeds(study):
-    """The speeds of the Campbell diagram, rad/s: [speed] campbell_max_speed and _points."""
-    s = study.si("speed")
-    return np.linspace(0.0, s["campbell_max_speed"], max(int(s["campbell_points"]), 2))
+    return inline(figure_rotor(scenario.rotor.summary(), scenario.damper.summary()))
 
 
 def campbell(study):
@@ -125,9 +121,10 @@ def campbell(study):
     CampbellResult
         ``.speeds``, ``.forward``, ``.backward`` (rad/s), ``.critical_speeds``; ``.save(folder)``.
     """
-    rotor = study.build("rotor", RigidRotor)
-    return CampbellResult(study, free_campbell(rotor, campbell_speeds(study)),
-                          locked_campbell(rotor, study.si("rotor")["bearing_stiffness"]))
+    scenario = resolved_scenario(study)
+    rotor = scenario.rotor
+    return CampbellResult(study, scenario, free_campbell(rotor, scenario.campbell_speeds),
+                          locked_campbell(rotor, scenario.bearing_stiffness))
 
 
 def _columns(diagram):

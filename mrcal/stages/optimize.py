@@ -97,6 +97,7 @@ def options_from(args):
 
 def check(study, command):
     """The bounds against the configuration, its own schedule within them, and the cost."""
+    from mrcal.config.schema.dynamics import resolved_scenario
     from mrcal.studies.optimize import default_space
     from mrcal.studies.spec import WALL_PER_SIMULATED_S, warn_linear_law
 
@@ -112,8 +113,8 @@ def check(study, command):
                           + "; give --force-cap-N F, or bounds that include it")
     count = command.options.evaluations(len(space.names))
     if count > command.max_evaluations:
-        scale = 0.25 if command.quick else 1.0
-        hours = count * study.si("speed")["end_time"] * scale * WALL_PER_SIMULATED_S / 3600
+        end_time = resolved_scenario(study, quick=command.quick).end_time
+        hours = count * end_time * WALL_PER_SIMULATED_S / 3600
         raise ConfigError(f"--popsize {command.options.popsize} --maxiter "
                           f"{command.options.maxiter}: up to {count} run-ups (about {hours:.3g} "
                           f"core-hours), above the limit --max-evaluations = "

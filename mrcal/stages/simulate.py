@@ -24,7 +24,8 @@ from dynamics.rotor.integrate import IntegrationFailure
 from dynamics.rotor.stick import integration
 from dynamics.rotor.runup import RunUp
 from mrcal.calibration.record import load_law
-from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_cases, build_law
+from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_scenario
+from mrcal.config.schema.magnetics import asks_for_nonlinear_magnetics
 from mrcal.errors import ConfigError
 from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.progress import bar
@@ -62,7 +63,9 @@ class RunUpCase(Displayed):
     Attributes
     ----------
     name : str
-        Case name ("1A", "2A", "controlled", ...).
+        The case's role: "low", "high", "controlled" or "time_table".
+    label : str
+        The case as a reader sees it ("1 A", "2 A", "controlled", "time table").
     columns : dict of ndarray
         Output columns of :func:`dynamics.rotor.integrate.outputs`, shape (samples,) each.
     summary : dict
@@ -73,6 +76,7 @@ class RunUpCase(Displayed):
     name: str
     columns: dict
     summary: dict
+    label: str = ""
 
     @property
     def time(self):
@@ -90,24 +94,27 @@ class RunUpCase(Displayed):
     def plot(self):
         """Orbit radius and transmitted force of this case against speed, a Figure."""
         from mrcal.report.runup_figures import figure_overlay
-        return inline(figure_overlay({self.name: self.columns},
+        return inline(figure_overlay({self.label or self.name: self.columns},
                                      {"forward_rad_per_s": [], "backward_rad_per_s": []}))
 
     def _headline(self):
-        return f"{self.name!r}, " + _peaks(self.summary)
+        return f"{self.label or self.name!r}, " + _peaks(self.summary)
 
     def _summary_rows(self):
-        return _peak_rows(self.name, self.summary)
+        return _peak_rows(self.label or self.name, self.summary)
 
 
 @dataclasses.dataclass(frozen=True, repr=False)
 class RunUps(Displayed, Mapping):
-    """The run-ups of a study, by case name, with the summary of all of them.
+    """The run-ups of a study, by case role, with the summary of all of them.
 
-    ``runs["1A"]`` is a :class:`RunUpCase`; ``runs.summary`` is the content of summary.json.
+    ``runs["low"]`` is a :class:`RunUpCase`; ``runs.summary`` is the content of summary.json
+    (with the resolved scenario under ``"scenario"``); ``runs.scenario`` is the
+    :class:`~mrcal.scenario.Scenario` they ran.
     """
 
     study: object
+    scenario: object
     cases: dict
     summary: dict
     coil: dict = dataclasses.field(default_factory=dict)  # case -> coil columns ('rl' only)
@@ -123,25 +130,28 @@ class RunUps(Displayed, Mapping):
 
     @property
     def columns(self):
-        """``{case name: output columns}``."""
+        """``{case role: output columns}``."""
         return {name: case.columns for name, case in self.cases.items()}
 
     def figures(self):
         """``{file name: Figure}``: the paper's figures 10 (the rotor), 11, 13-18 and the
         overlay."""
         from mrcal.report.runup_figures import runup_figures
-        return {**runup_figures(self.columns, self.summary["critical_speeds"]),
+        return {**runup_figures(self.columns, self.summary["critical_speeds"],
+                                self.scenario.labels),
                 "fig10_rotor.png": self.rotor_figure()}
 
     def rotor_figure(self):
         """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
         from mrcal.stages.campbell import rotor_figure
-        return rotor_figure(self.study)
+        return rotor_figure(self.scenario)
 
     def plot_overlay(self):
         """Orbit radius and transmitted force of every case against speed, as a Figure."""
         from mrcal.report.runup_figures import figure_overlay
-        return inline(figure_overlay(self.columns, self.summary["critical_speeds"]))
+        labels = self.scenario.labels
+        return inline(figure_overlay({labels.get(n, n): c for n, c in self.columns.items()},
+                                     self.summary["critical_speeds"]))
 
     def plot(self):
         """Orbit radius and transmitted force of every case against speed, a Figure (same as
@@ -149,10 +159,12 @@ class RunUps(Displayed, Mapping):
         return self.plot_overlay()
 
     def _headline(self):
-        return "; ".join(f"{name}: {_peaks(case.summary)}" for name, case in self.items())
+        return "; ".join(f"{case.label or name}: {_peaks(case.summary)}"
+                         for name, case in self.items())
 
     def _summary_rows(self):
-        return [row for name, case in self.items() for row in _peak_rows(name, case.summary)]
+        return [row for name, case in self.items()
+                for row in _peak_rows(case.label or name, case.summary)]
 
     def save(self, folder, argv=("simulate",)):
         """Write every file of ``mrcal simulate`` into ``folder`` (made if missing)."""
@@ -204,31 +216,31 @@ class RunStopped(RuntimeError):
 # --------------------------------------------------------------------------- running
 
 
-def critical_speeds(setup):
+def critical_speeds(scenario):
     """Forward/backward critical speeds on the cage springs and with locked dampers, rad/s."""
     from dynamics.rotor.campbell import campbell, locked_campbell
 
-    free = campbell(setup.rotor, setup.campbell_speeds)
-    locked = locked_campbell(setup.rotor, setup.bearing_stiffness)
+    free = campbell(scenario.rotor, scenario.campbell_speeds)
+    locked = locked_campbell(scenario.rotor, scenario.bearing_stiffness)
     return {"forward_rad_per_s": list(free.forward_critical),
             "backward_rad_per_s": list(free.backward_critical),
             "locked_forward_rad_per_s": list(locked.forward_critical),
             "locked_backward_rad_per_s": list(locked.backward_critical)}
 
 
-def run_case(setup, system, name):
+def run_case(scenario, system, name):
     """Integrate one case under a progress bar of simulated seconds, with the speed reached;
     returns its :class:`RunUpResult`. The integration is the one the films need
     (:func:`dynamics.rotor.stick.integration`: stick-slip for the Bingham film)."""
-    run = integration(system, setup.settings, setup.end_time)
-    stops = np.linspace(0.0, setup.end_time, CHUNKS + 1)[1:]
-    shown = bar(setup.end_time, desc=f"simulate {name}", unit="s simulated")
+    run = integration(system, scenario.settings, scenario.end_time)
+    stops = np.linspace(0.0, scenario.end_time, CHUNKS + 1)[1:]
+    shown = bar(scenario.end_time, desc=f"simulate {name}", unit="s simulated")
     try:
         reached = 0.0
         for stop in stops:
             run.advance_to(stop)
             shown.update(stop - reached)
-            shown.set_postfix_str(f"{float(setup.speed.omega_at(stop)):.0f} rad/s")
+            shown.set_postfix_str(f"{float(scenario.speed.omega_at(stop)):.0f} rad/s")
             reached = stop
     finally:
         shown.close()
@@ -257,63 +269,72 @@ def simulate(study, law=None, options=SimulateOptions()):
     Returns
     -------
     RunUps
-        ``runs["1A"].time``, ``runs["1A"].column("journal_y_B2_m")``, ``runs.summary``.
+        ``runs["low"].time``, ``runs["low"].column("journal_y_B2_m")``, ``runs.summary``.
 
     Raises
     ------
     RunStopped
         When a case stops early; its ``partial`` holds what was reached.
     """
-    law = build_law(study) if law is None else law
-    setup = build_cases(study, law, options.quick)
-    generic = setup.damper.generic_path
+    return run_scenario(build_scenario(study, law, options.quick), study)
+
+
+def run_scenario(scenario, study):
+    """Run the current cases of a resolved :class:`~mrcal.scenario.Scenario`.
+
+    ``study`` is kept for the files only (the saved configuration, the outputs section): the
+    run reads nothing of it.
+    """
+    generic = scenario.damper.generic_path
     if generic:
         log.info("the film force takes the generic (Python) path, about 20 times slower: %s",
                  generic)
-    summary = {"quick": options.quick, "law": law.summary(),
-               "damper_model": setup.damper.model, "critical_speeds": critical_speeds(setup),
-               "cases": {}}
+    summary = {"quick": scenario.time_scale != 1.0, "law": scenario.law.summary(),
+               "damper_model": scenario.damper.model, "scenario": scenario.summary(),
+               "critical_speeds": critical_speeds(scenario), "cases": {}}
     cases, coil = {}, {}
     started = time.perf_counter()
-    for name, command in setup.currents.items():
-        current = command if setup.drive is None else coil_response(setup, command)
-        cases[name] = _run(study, setup, summary, cases, name, current)
-        summary["cases"][name] = cases[name].summary
-        if setup.drive is not None:
-            coil[name] = current.columns(cases[name].time)
-    if setup.drive is not None:
-        summary["coil"] = _coil_summary(study, setup, summary, cases, coil)
+    for role, case in scenario.cases.items():
+        command = case.profile
+        current = command if scenario.drive is None else coil_response(scenario, command)
+        cases[role] = _run(study, scenario, summary, cases, role, current)
+        summary["cases"][role] = cases[role].summary
+        if scenario.drive is not None:
+            coil[role] = current.columns(cases[role].time)
+    if scenario.drive is not None:
+        summary["coil"] = _coil_summary(study, scenario, summary, cases, coil)
     summary["wall_time_s"] = time.perf_counter() - started
-    summary.update(_findings(study, setup, cases, summary["critical_speeds"]))
-    return RunUps(study, cases, summary, coil)
+    summary.update(_findings(scenario, cases, summary["critical_speeds"]))
+    return RunUps(study, scenario, cases, summary, coil)
 
 
-def _run(study, setup, summary, cases, name, current):
+def _run(study, scenario, summary, cases, name, current):
     """The :class:`RunUpCase` of one case driven by ``current`` (raises RunStopped)."""
-    system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
-                   setup.min_film)
-    log.info("case %s: integrating %.3g s of run-up", name, setup.end_time)
+    system = RunUp(scenario.rotor, (scenario.damper, scenario.damper), scenario.speed, current,
+                   scenario.min_film)
+    log.info("case %s: integrating %.3g s of run-up", name, scenario.end_time)
     try:
-        result = run_case(setup, system, name)
+        result = run_case(scenario, system, name)
     except (FilmContactError, IntegrationFailure) as error:
-        raise _stopped(study, summary, cases, name, system, error) from error
+        raise _stopped(study, scenario, summary, cases, name, system, error) from error
     columns = result.outputs(system)
-    case = RunUpCase(name, columns, case_summary(columns, result))
+    label = scenario.labels.get(name, name)
+    case = RunUpCase(name, columns, case_summary(columns, result), label)
     _log_case(case, result.wall_time)
     return case
 
 
-def _coil_summary(study, setup, summary, cases, coil):
+def _coil_summary(study, scenario, summary, cases, coil):
     """summary.json's "coil": the drive, the controlled case's switch delays and, for the
     paper's three cases, the controlled peaks with the ideal current beside the R-L ones (one
     more run-up; the optimiser's controlled-only runs skip it)."""
-    c = study.si("current")
-    out = {"drive": drive_summary(setup.drive)}
+    levels = scenario.levels
+    out = {"drive": drive_summary(scenario.drive)}
     if "controlled" in coil:
-        out["controlled_switch"] = switch_delays(coil["controlled"], c["low"], c["high"])
-    if c["cases"] == "paper":
-        ideal = _run(study, setup, summary, cases, "controlled_ideal",
-                     setup.currents["controlled"])
+        out["controlled_switch"] = switch_delays(coil["controlled"], levels.low, levels.high)
+    if scenario.has_paper_cases:
+        ideal = _run(study, scenario, summary, cases, "controlled_ideal",
+                     scenario.currents["controlled"])
         out["controlled_peaks"] = peaks_side_by_side(ideal.summary, cases["controlled"].summary)
     return out
 
@@ -321,37 +342,38 @@ def _coil_summary(study, setup, summary, cases, coil):
 def _log_case(case, wall_time):
     s = case.summary
     log.info("%s: peak orbit %.1f µm at %.0f rad/s, peak transmitted force %.1f N (%.1f s)",
-             case.name, s["peak_amplitude_m"] * 1e6, s["peak_amplitude_speed_rad_per_s"],
+             case.label or case.name, s["peak_amplitude_m"] * 1e6, s["peak_amplitude_speed_rad_per_s"],
              s["peak_transmitted_force_N"], wall_time)
 
 
-def _explained(study, error):
+def _explained(study, scenario, error):
     """The message of a stopped case, naming the integrator key to change if one helps."""
     setting = getattr(error, "setting", None)
     if setting is None:
         return str(error)
     key = study.key("integrator", setting)
-    if setting == "max_rhs" and study.si("damper")["model"] == "bingham":
+    if setting == "max_rhs" and scenario.can_stick:
         return (f'{key}: {error}; set {study.key("damper", "model")} = "bilinear" (the '
                 f"regularised film) or raise {key}")
     return f"{key}: {error}"
 
 
-def _stopped(study, summary, cases, name, system, error):
+def _stopped(study, scenario, summary, cases, name, system, error):
     """The :class:`RunStopped` of a case that stopped: the cases so far, and the stopped one up
     to its last sample, in ``partial``."""
-    message = _explained(study, error)
+    message = _explained(study, scenario, error)
     partial = error.partial
     columns, case = {}, {}
     if partial is not None and partial.time.size:
         columns = partial.outputs(system)
         case = case_summary(columns, partial)
     cases = {**cases, name: RunUpCase(name, columns, {**case, "complete": False,
-                                                      "error": message})}
+                                                      "error": message},
+                                      scenario.labels.get(name, name))}
     summary = {**summary, "cases": {**summary["cases"], name: cases[name].summary}}
     reached = partial.time[-1] if partial is not None and partial.time.size else 0.0
     return RunStopped(f"case {name}: {message}; the run stopped at t = {reached:.4g} s",
-                      RunUps(study, cases, summary), name)
+                      RunUps(study, scenario, cases, summary), name)
 
 
 # the findings of summary.json (example.FINDINGS): the numbers, the share of each bound left
@@ -359,16 +381,16 @@ def _stopped(study, summary, cases, name, system, error):
 FINDING_KEYS = ("findings", "findings_margins", "findings_verdicts")
 
 
-def _findings(study, setup, cases, critical):
-    c = study.si("current")
-    names = (f"{c['low']:g}A", f"{c['high']:g}A", "controlled")
-    if not all(n in cases for n in names):
+def _findings(scenario, cases, critical):
+    if not scenario.has_paper_cases:
         return {}
-    roles = dict(zip(("1A", "2A", "controlled"), (cases[n].columns for n in names)))
-    numbers = example.findings(roles, setup.speed, critical["forward_rad_per_s"], c["low"])
-    rotor = study.si("rotor")
+    roles = dict(zip(("1A", "2A", "controlled"),
+                     (cases[role].columns for role in ("low", "high", "controlled"))))
+    numbers = example.findings(roles, scenario.speed, critical["forward_rad_per_s"],
+                               scenario.levels.low)
+    rotor = scenario.rotor
     if numbers.get("critical_rad_per_s"):    # what a held rotor transmits there, m e omega_c^2
-        numbers["imbalance_force_critical_N"] = (rotor["mass"] * rotor["eccentricity"]
+        numbers["imbalance_force_critical_N"] = (rotor.mass * rotor.eccentricity
                                                  * numbers["critical_rad_per_s"] ** 2)
     verdicts = example.verdicts(numbers)
     margins = example.margins(numbers)
@@ -408,10 +430,10 @@ def check(study, command):
 
     if command.calibration is not None:
         record = load_calibration(command.calibration)
-        build_cases(study, load_law(command.calibration), command.options.quick)
-        warn_outside_film_range(record, study.si("damper")["clearance"],
+        scenario = build_scenario(study, load_law(command.calibration), command.options.quick)
+        warn_outside_film_range(record, scenario.damper.clearance,
                                 study.key("damper", "clearance"))
-    elif study.si("materials")["model"] != "linear":
+    elif asks_for_nonlinear_magnetics(study):
         raise ConfigError("--calibration: missing; materials.model = nonlinear asks for the "
                           "tabulated law of a nonlinear calibration, and without a file "
                           "simulate would run the linear law of damper.X1, X2: give "

@@ -107,8 +107,14 @@ class ControlWindow:
         """The window of the study's own controlled current, or None when its table is not of
         the form [0, start, start + rise, end - fall, end, top] / [low, low, high, high, low,
         low]."""
-        c = study.si("current")
-        speeds, currents = c["control_speeds"], c["control_currents"]
+        from mrcal.config.schema.dynamics import resolved_scenario
+        return cls.from_schedule(resolved_scenario(study).levels.schedule)
+
+    @classmethod
+    def from_schedule(cls, schedule):
+        """The window of a controlled schedule (a CurrentVsSpeed), or None when it is not of
+        the window form."""
+        speeds, currents = schedule.speeds, schedule.currents
         if len(speeds) != 6 or len(currents) != 6:
             return None
         low, high = currents[0], currents[2]
@@ -160,14 +166,20 @@ class ScheduleSpace:
 def default_space(study, ramp=False, overrides=None):
     """The default bounds over the speed range of the run-up and the coil's current range.
 
-    Speeds within [omega_start, omega_end] of [speed]; the low current within [0, max/2] and
-    the high one within [max/2, max] of geometry.max_current; ramp widths within [5, 100]
-    rad/s. ``overrides`` replaces bounds by variable name.
+    Speeds within the range the speed profile reaches (the resolved scenario's: a table that
+    stops at 250 rad/s bounds the window there); the low current within [0, max/2] and the high
+    one within [max/2, max] of geometry.max_current; ramp widths within [5, 100] rad/s.
+    ``overrides`` replaces bounds by variable name.
     """
-    s, top = study.si("speed"), study.si("geometry")["max_current"]
-    fixed = ControlWindow.from_study(study) or ControlWindow(140.0, 370.0, top, top / 2)
-    bounds = {"start_rad_per_s": (s["omega_start"], s["omega_end"]),
-              "end_rad_per_s": (s["omega_start"], s["omega_end"]),
+    from mrcal.config.schema.dynamics import resolved_scenario
+
+    scenario = resolved_scenario(study)
+    top, (slow, fast) = scenario.levels.maximum, scenario.speed_range
+    # a schedule not of the window form starts from the 140-370 rad/s window of the default
+    # 50-400 rad/s ramp, scaled to the range the profile reaches
+    fixed = ControlWindow.from_schedule(scenario.levels.schedule) or ControlWindow(
+        slow + 9 / 35 * (fast - slow), slow + 32 / 35 * (fast - slow), top, top / 2)
+    bounds = {"start_rad_per_s": (slow, fast), "end_rad_per_s": (slow, fast),
               "high_A": (top / 2, top), "low_A": (0.0, top / 2)}
     if ramp:
         bounds.update(rise_rad_per_s=(5.0, 100.0), fall_rad_per_s=(5.0, 100.0))
@@ -188,10 +200,10 @@ def bound_limits(study):
     """What each variable may span in ``study``: the currents within [0, geometry.max_current],
     the window's speeds within the speed profile's own range, the ramp widths positive and
     within that range's width. ``{variable: (low, high, what)}``."""
-    from mrcal.config.schema.dynamics import run_speed_range
+    from mrcal.config.schema.dynamics import resolved_scenario
 
-    top = study.si("geometry")["max_current"]
-    slow, fast = run_speed_range(study)
+    scenario = resolved_scenario(study)
+    top, (slow, fast) = scenario.levels.maximum, scenario.speed_range
     speeds = (slow, fast, f"the speed range of the run-up ({slow:g} to {fast:g} rad/s, [speed])")
     current = (0.0, top, f"0 to {study.key('geometry', 'max_current')} = {top:g} A")
     width = (0.0, fast - slow, f"0 to the width of the speed range ({fast - slow:g} rad/s)")

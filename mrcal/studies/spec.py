@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mrcal.config.schema.magnetics import asks_for_nonlinear_magnetics
 from mrcal.config.study import Study, read_toml
 from mrcal.errors import ConfigError
 
@@ -421,7 +422,7 @@ FEM_ONLY_SECTIONS = ("geometry", "drawing", "materials", "mesh", "sweep", "fem")
 def warn_linear_law(study, source, where):
     """One line when the configuration asks for nonlinear magnetics but the law of ``source``
     is the [damper] X1, X2 (the linear law of the paper's form)."""
-    if isinstance(source, ConfiguredLaw) and study.si("materials")["model"] != "linear":
+    if isinstance(source, ConfiguredLaw) and asks_for_nonlinear_magnetics(study):
         logging.getLogger("mrcal").warning(
             '%s = "config": the law is damper.X1, X2 (linear), although materials.model = '
             'nonlinear; use "fem" or a calibration.json of a nonlinear calibration', where)

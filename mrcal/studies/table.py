@@ -1,8 +1,8 @@
 """The study table: one row per point (study.csv, study.json), read from the point folders.
 
 Columns: ``point``, the varied keys as written in the study file (with their units), then per
-run-up case role (``low``, ``high``, ``controlled``, ``time_table``: the role, not the case name,
-because "1.5A" and "2A" name the same role at different points) the peak orbit radius and its
+run-up case role (``low``, ``high``, ``controlled``, ``time_table``: the cases are named by role,
+so the same column holds the high current's case at every point) the peak orbit radius and its
 speed, the peak force transmitted at each support; the critical speeds, the law's X1 and X2, the
 paper's findings flags, the wall time, status and error. Values in SI, units in the names.
 """
@@ -13,8 +13,8 @@ import numpy as np
 
 from dynamics import example
 from mrcal.io.output import read_csv, read_json, write_csv, write_json
+from mrcal.scenario import ROLES
 
-ROLES = ("low", "high", "controlled", "time_table")
 SUPPORTS = ("B1", "B2")
 CASE_COLUMNS = ("peak_amplitude_m", "peak_amplitude_speed_rad_per_s",
                 *(f"peak_force_{b}_N" for b in SUPPORTS))
@@ -22,13 +22,6 @@ CRITICAL = tuple(f"{kind}_critical_{i}_rad_per_s" for kind in ("forward", "backw
                  for i in (1, 2))
 FINDINGS = tuple(example.FINDINGS)  # the columns holds.<key>: holds, fails or marginal
 TIMING_COLUMNS = ("wall_time_s",)  # differ between runs of the same study
-
-
-def case_roles(study):
-    """``{case name: role}`` of the run-up cases of ``study``."""
-    c = study.si("current")
-    return {f"{c['low']:g}A": "low", f"{c['high']:g}A": "high", "controlled": "controlled",
-            "time_table": "time_table"}
 
 
 def support_peaks(columns):
@@ -62,10 +55,8 @@ def point_row(task, folder, status, error, wall_time):
     row = {"point": task.point, **task.values}
     summary = read_json(folder / "simulate" / "summary.json") if folder and status == "done" \
         else None
-    roles = case_roles(task.study)
-    for name, case in ((summary or {}).get("cases") or {}).items():
-        role = roles.get(name, name)
-        for column, value in _case_figures(folder, name, case).items():
+    for role, case in ((summary or {}).get("cases") or {}).items():
+        for column, value in _case_figures(folder, role, case).items():
             row[f"{role}.{column}"] = value
     if summary:
         row.update(_critical(folder))

@@ -5,6 +5,8 @@ The map samples circular centred orbits (docs/theory.md §12): whirl frequency =
 The same orbit shares are the static eccentricities of the small-perturbation coefficients.
 """
 
+import dataclasses
+
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
 
@@ -48,3 +50,28 @@ def validate(study):
                           f"{points * SECONDS_PER_POINT:.3g} s), above "
                           f"{key('bearing', 'max_points')} = {b['max_points']}; raise it with "
                           f"--set {key('bearing', 'max_points')}=N if you mean it")
+
+
+@dataclasses.dataclass(frozen=True)
+class BearingGrid:
+    """The grid of the coefficient map.
+
+    Parameters
+    ----------
+    speeds : tuple of float
+        Rotor speeds = whirl frequencies, rad/s.
+    orbit_ratios : tuple of float
+        Orbit radii as shares of the clearance, each in (0, 1).
+    currents : tuple of float
+        Coil currents, A.
+    """
+
+    speeds: tuple
+    orbit_ratios: tuple
+    currents: tuple
+
+
+def bearing_grid_of(study):
+    """The [bearing] grid of ``study``."""
+    b = study.si("bearing")
+    return BearingGrid(tuple(b["speeds"]), tuple(b["orbit_ratios"]), tuple(b["currents"]))

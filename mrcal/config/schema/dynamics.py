@@ -6,7 +6,6 @@ the ``doc`` of the key. ``validate`` builds the rotor, the damper, the profiles 
 settings, so every cross-field check runs before a run-up starts.
 """
 
-import dataclasses
 import logging
 
 import numpy as np
@@ -23,6 +22,7 @@ from dynamics.rotor.profiles import (ConstantCurrent, ConstantSpeed, CurrentVsSp
 from dynamics.rotor.rigid import RigidRotor
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
+from mrcal.scenario import PAPER_ROLES, CurrentCase, CurrentLevels, Scenario
 from mrcal.config.units import from_si
 
 
@@ -81,51 +81,33 @@ def build_speed(study, time_scale=1.0):
 
 
 def build_currents(study, time_scale=1.0):
-    """``{case name: current profile}`` of the cases [current] asks for."""
-    c = study.si("current")
-    low, high = c["low"], c["high"]
+    """``{role: CurrentCase}`` of the cases [current] asks for, in run order."""
+    c, levels = study.si("current"), build_levels(study)
 
-    def constant(name):
-        return study.build("current", ConstantCurrent, _labels(study, "current", current=name),
-                           current=c[name])
+    def constant(role):
+        profile = study.build("current", ConstantCurrent,
+                              _labels(study, "current", current=role), current=c[role])
+        return CurrentCase(role, f"{c[role]:g} A", profile)
 
     cases = {
-        f"{low:g}A": lambda: constant("low"),
-        f"{high:g}A": lambda: constant("high"),
-        "controlled": lambda: study.build(
-            "current", CurrentVsSpeed, _labels(study, "current", current_table="control_speeds"),
-            speeds=c["control_speeds"], currents=c["control_currents"]),
-        "time_table": lambda: study.build(
+        "low": lambda: constant("low"),
+        "high": lambda: constant("high"),
+        "controlled": lambda: CurrentCase("controlled", "controlled", levels.schedule),
+        "time_table": lambda: CurrentCase("time_table", "time table", study.build(
             "current", CurrentVsTime, _labels(study, "current", current_table="table_times"),
-            times=tuple(t * time_scale for t in c["table_times"]), currents=c["table_currents"]),
+            times=tuple(t * time_scale for t in c["table_times"]), currents=c["table_currents"])),
     }
-    wanted = {"paper": (f"{low:g}A", f"{high:g}A", "controlled"), "low": (f"{low:g}A",),
-              "high": (f"{high:g}A",), "controlled": ("controlled",),
-              "time_table": ("time_table",)}[c["cases"]]
-    return {name: cases[name]() for name in wanted}
+    wanted = PAPER_ROLES if c["cases"] == "paper" else (c["cases"],)
+    return {role: cases[role]() for role in wanted}
 
 
-@dataclasses.dataclass(frozen=True)
-class Setup:
-    """Everything a set of run-ups needs, built and checked from the study."""
-
-    rotor: RigidRotor
-    damper: ShortMRDamper
-    speed: object
-    end_time: float
-    currents: dict
-    settings: IntegratorSettings
-    bearing_stiffness: float
-    campbell_speeds: np.ndarray
-    min_film: float
-    drive: object = None  # the coil drive of current.dynamics = 'rl' (dynamics.coil.CoilDrive)
-
-
-def run_speed_range(study):
-    """Lowest and highest speed the run-up of ``study`` reaches, rad/s (its profile's own range:
-    a table that stops at 250 rad/s never reaches a critical speed above it)."""
-    profile, end_time = build_speed(study)
-    return profile.speed_range(end_time)
+def build_levels(study):
+    """The low, high and largest currents of the study, A, and its controlled schedule."""
+    c = study.si("current")
+    schedule = study.build("current", CurrentVsSpeed,
+                           _labels(study, "current", current_table="control_speeds"),
+                           speeds=c["control_speeds"], currents=c["control_currents"])
+    return CurrentLevels(c["low"], c["high"], study.si("geometry")["max_current"], schedule)
 
 
 def _quadratic_yield(study, fluid):
@@ -179,21 +161,42 @@ def build_damper(study, law):
                        rheology=fluid_model, yield_stress=build_yield_stress(study))
 
 
-def build_cases(study, law, quick=False):
-    """Build rotor, damper, profiles and settings (every check runs here, before computing)."""
+def build_scenario(study, law=None, quick=False):
+    """The :class:`~mrcal.scenario.Scenario` of ``study``: rotor, damper, profiles, cases and
+    settings, built and checked (every check runs here, before computing).
+
+    Parameters
+    ----------
+    study : mrcal.config.Study
+    law : dynamics.InductionLaw, optional
+        B(h, I); default the [damper] X1, X2 of the study (the paper's law).
+    quick : bool
+        Every time of the profiles scaled by QUICK_TIME_SCALE (a smoke test).
+    """
     from mrcal.config.schema.coil import build_drive
 
+    law = build_law(study) if law is None else law
     scale = QUICK_TIME_SCALE if quick else 1.0
-    damper = build_damper(study, law)
-    rotor = study.build("rotor", RigidRotor)
     speed, end_time = build_speed(study, scale)
-    settings = study.build("integrator", IntegratorSettings)
     s = study.si("speed")
-    return Setup(rotor, damper, speed, end_time, build_currents(study, scale), settings,
-                 study.si("rotor")["bearing_stiffness"],
-                 np.linspace(0.0, s["campbell_max_speed"], max(int(s["campbell_points"]), 2)),
-                 study.si("damper")["min_film"], build_drive(study, law))
+    return Scenario(
+        rotor=study.build("rotor", RigidRotor), damper=build_damper(study, law), speed=speed,
+        end_time=end_time, cases=build_currents(study, scale), levels=build_levels(study),
+        settings=study.build("integrator", IntegratorSettings),
+        bearing_stiffness=study.si("rotor")["bearing_stiffness"],
+        campbell_speeds=np.linspace(0.0, s["campbell_max_speed"],
+                                    max(int(s["campbell_points"]), 2)),
+        min_film=study.si("damper")["min_film"], drive=build_drive(study, law),
+        time_scale=scale)
 
+
+def resolved_scenario(study, law=None, quick=False):
+    """The scenario of ``study`` for a stage that runs no run-up with a calibrated coil (the
+    Campbell diagram, the report, the optimiser's bounds): a coil whose Psi(I) is to come from
+    the calibration is built with the law's meanwhile (:func:`~mrcal.config.schema.coil.
+    before_calibration`), which changes nothing they read."""
+    from mrcal.config.schema.coil import before_calibration
+    return build_scenario(before_calibration(study), law, quick)
 
 
 # --------------------------------------------------------------------------- schema
@@ -325,7 +328,7 @@ def validate(study):
     _check_film(study)
     _warn_outside_assumptions(study)
     for quick in (False, True):
-        build_cases(before_calibration(study), build_law(study), quick)
+        build_scenario(before_calibration(study), build_law(study), quick)
 
 
 def _refuse(study, section, name, problem):

@@ -243,6 +243,26 @@ def sweep_of(study, quick=False):
                        max_current=geometry["max_current"], **extra)
 
 
+def asks_for_nonlinear_magnetics(study):
+    """True unless materials.model = 'linear': the B-H curves are solved, and a run-up needs
+    the tabulated law of a nonlinear calibration."""
+    return study.si("materials")["model"] != "linear"
+
+
+def material_choices_of(study):
+    """``{"model", "steel_curve", "fluid_curve"}``: the [materials] choices, as written."""
+    values = study.si("materials")
+    return {name: values[name] for name in ("model", "steel_curve", "fluid_curve")}
+
+
+def winding_of(study):
+    """(turns, mean turn length in m) of the coil of [geometry] (the mean turn of the built-in
+    section's annular coil: :func:`mrcal.config.schema.coil.mean_turn_length`)."""
+    from mrcal.config.schema.coil import mean_turn_length
+    geometry = study.si("geometry")
+    return int(geometry["turns"]), mean_turn_length(geometry)
+
+
 def is_axisymmetric(study):
     """True when fem.formulation = 'axisymmetric'."""
     return study.si("fem")["formulation"] == "axisymmetric"
