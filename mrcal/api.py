@@ -7,7 +7,7 @@ Each function computes and returns a result object; nothing is written until tha
     study = mrcal.Study.default().with_values({"rotor.mass_kg": 25})
     cal = mrcal.calibrate(study)               # Calibration: .X1, .X2 (SI), .law, .table, .fit
     camp = mrcal.campbell(study)               # CampbellResult: .speeds, .critical_speeds, ...
-    runs = mrcal.simulate(study, law=cal.law)  # RunUps: runs["1A"].column("journal_y_B2_m")
+    runs = mrcal.simulate(study, law=cal.law)  # RunUps: runs["low"].column("journal_y_B2_m")
     cal.save("out/cal"); runs.save("out/sim")
     fig = runs.plot_overlay()                  # a matplotlib Figure; pyplot is never touched
 

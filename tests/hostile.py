@@ -172,7 +172,7 @@ def tracebacks(outcome):
     return "Traceback" in outcome.out or "Traceback" in outcome.err
 
 
-def old_result(folder, names=("config.toml", "version.json", "summary.json", "case_1A.csv",
+def old_result(folder, names=("config.toml", "version.json", "summary.json", "case_low.csv",
                               "stage.json", "report.md")):
     """A result folder of an earlier run: files with recognisable content and an old mtime, so
     any rewrite (even with equal bytes) shows in a snapshot."""

@@ -34,8 +34,8 @@ assert matplotlib.get_backend() == backend, (backend, matplotlib.get_backend())
 assert "matplotlib.pyplot" not in sys.modules, "pyplot was imported"
 print(json.dumps({"X1": cal.X1, "X2": cal.X2, "forward": camp.critical_speeds["forward_rad_per_s"],
                   "peaks": {n: runs[n].summary["peak_amplitude_m"] for n in runs},
-                  "samples": runs["1A"].time.size,
-                  "journal": float(abs(runs["1A"].column("journal_y_B2_m")).max()),
+                  "samples": runs["low"].time.size,
+                  "journal": float(abs(runs["low"].column("journal_y_B2_m")).max()),
                   "fig": type(fig).__name__}))
 '''
 
@@ -65,7 +65,7 @@ def test_notebook_matches_the_command_line_run(quick_run, tmp_path):
     # save wrote what the subcommands write
     for name in ("calibration.json", "induction.csv", "config.toml", "version.json"):
         assert (tmp_path / "out" / "cal" / name).exists(), name
-    for name in ("summary.json", "case_1A.csv", "case_2A.csv", "case_controlled.csv",
+    for name in ("summary.json", "case_low.csv", "case_high.csv", "case_controlled.csv",
                  "overlay.png"):
         assert (tmp_path / "out" / "sim" / name).exists(), name
 

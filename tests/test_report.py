@@ -231,25 +231,25 @@ def test_campbell_labels_both_critical_speeds_and_has_rpm_axes():
 
 
 def test_runup_titles_are_true_per_case_and_scales_are_shared(quick_run):
-    names = ("1A", "2A", "controlled")
+    names = ("low", "high", "controlled")
     columns = {n: read_csv(quick_run / "simulate" / f"case_{n}.csv") for n in names}
     critical = read_json(quick_run / "campbell" / "critical_speeds.json")
     figures = runup_figures(columns, critical)
     titles = {k: f.axes[0].get_title() for k, f in figures.items()}
-    assert "paper fig. 13" in titles["displacement_1A.png"]
-    assert "paper fig. 14" in titles["displacement_2A.png"]
+    assert "paper fig. 13" in titles["displacement_low.png"]
+    assert "paper fig. 14" in titles["displacement_high.png"]
     assert "paper fig. 18" in titles["displacement_controlled.png"]
-    assert "paper fig. 15" in titles["transmitted_force_B2_1A.png"]
-    assert "paper fig. 16" in titles["transmitted_force_B2_2A.png"]
+    assert "paper fig. 15" in titles["transmitted_force_B2_low.png"]
+    assert "paper fig. 16" in titles["transmitted_force_B2_high.png"]
     assert "paper fig." not in titles["transmitted_force_B2_controlled.png"]
     # figs. 15-16 plot what the paper plots: the damping force through damper B2, with the
     # total force into the foundation there as the second line
-    fig15 = figures["transmitted_force_B2_1A.png"].axes[0]
+    fig15 = figures["transmitted_force_B2_low.png"].axes[0]
     assert "Damping force through damper B2" in fig15.get_title()
     damper, total = (next(ln for ln in fig15.lines if ln.get_label() == label).get_ydata()
                      for label in ("damper", "total: cage spring plus damper"))
-    np.testing.assert_array_equal(damper, -columns["1A"]["damper_force_y_B2_N"])
-    np.testing.assert_array_equal(total, columns["1A"]["transmitted_force_y_B2_N"])
+    np.testing.assert_array_equal(damper, -columns["low"]["damper_force_y_B2_N"])
+    np.testing.assert_array_equal(total, columns["low"]["transmitted_force_y_B2_N"])
     for stem in ("displacement", "transmitted_force_B2"):
         limits = {figures[f"{stem}_{n}.png"].axes[0].get_ylim() for n in names}
         assert len(limits) == 1

@@ -757,7 +757,7 @@ def test_a_failed_run_report_shows_no_result_of_the_previous_run(short_run, tmp_
     if lost_record:  # an attempt killed before it wrote its record: the old files stay
         (run / "simulate" / "stage.json").unlink()
     old_summary = json.loads((run / "simulate" / "summary.json").read_text())
-    old_peak = old_summary["cases"]["1A"]["peak_amplitude_m"]
+    old_peak = old_summary["cases"]["low"]["peak_amplitude_m"]
     # a budget of 50 right-hand sides stops the run-up: a stopped computation, exit 1
     outcome = mrcal(("run", *SHORT_RUN, "--set", "integrator.max_rhs=50", "--resume",
                      "--out", "run"), tmp_path, timeout=180)
@@ -801,16 +801,16 @@ def test_a_standalone_simulate_leaves_no_file_of_an_earlier_simulate(tmp_path):
     first = mrcal(("simulate", *TINY_SIM, "--set", "current.cases=paper", "--out", "out"),
                   tmp_path, timeout=120)
     _assert_clean_success(first)
-    assert (tmp_path / "out" / "case_2A.csv").exists()
+    assert (tmp_path / "out" / "case_high.csv").exists()
     second = mrcal(("simulate", *TINY_SIM, "--set", "current.cases=low", "--out", "out"),
                    tmp_path, timeout=120)
     _assert_clean_success(second)
     names = {p.name for p in (tmp_path / "out").iterdir()}
-    assert "case_1A.csv" in names
-    assert not names & {"case_2A.csv", "case_controlled.csv", "displacement_2A.png",
+    assert "case_low.csv" in names
+    assert not names & {"case_high.csv", "case_controlled.csv", "displacement_high.png",
                         "displacement_controlled.png"}, sorted(names)
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
-    assert list(summary["cases"]) == ["1A"]
+    assert list(summary["cases"]) == ["low"]
 
 
 @pytest.mark.slow  # long: a faster test of the same class runs by default
@@ -872,10 +872,10 @@ def _overwrite(rel, text):
 
 
 TAMPERS = {
-    "deleted-case-csv": _delete("simulate/case_1A.csv"),
+    "deleted-case-csv": _delete("simulate/case_low.csv"),
     "truncated-calibration-json": _truncate("calibrate/calibration.json"),
     "truncated-induction-csv": _truncate("calibrate/induction.csv", keep=0.6),
-    "malformed-summary-json": _overwrite("simulate/summary.json", '{"cases": {"1A": '),
+    "malformed-summary-json": _overwrite("simulate/summary.json", '{"cases": {"low": '),
     "summary-json-of-wrong-shape": _overwrite("simulate/summary.json", '[1, 2, 3]\n'),
     "deleted-critical-speeds": _delete("campbell/critical_speeds.json"),
     "truncated-mesh-json": _truncate("mesh/mesh.json"),

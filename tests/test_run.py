@@ -45,7 +45,7 @@ def test_every_promised_file_exists_and_is_complete(quick_run):
         assert matplotlib.image.imread(path).size > 0, path
     for name in ("mesh/mesh.vtu", "calibrate/induction.csv", "calibrate/calibration.json",
                  "compare/compare.md", "campbell/campbell.csv", "simulate/summary.json",
-                 "simulate/case_1A.csv", "simulate/case_2A.csv", "simulate/case_controlled.csv",
+                 "simulate/case_low.csv", "simulate/case_high.csv", "simulate/case_controlled.csv",
                  "report.md", "report.html", "config.toml", "version.json"):
         assert (quick_run / name).exists(), name
     assert not list(quick_run.rglob("*.tmp")), "a temporary file was left behind"
@@ -76,8 +76,8 @@ def test_key_numbers_are_finite_and_physically_ordered(quick_run):
     assert calibration["X1"] > 0 and calibration["X2"] > 0
     summary = json.loads((quick_run / "simulate" / "summary.json").read_text())
     cases = summary["cases"]
-    assert cases["2A"]["peak_amplitude_m"] < cases["1A"]["peak_amplitude_m"]
-    assert cases["2A"]["peak_transmitted_force_N"] > cases["1A"]["peak_transmitted_force_N"]
+    assert cases["high"]["peak_amplitude_m"] < cases["low"]["peak_amplitude_m"]
+    assert cases["high"]["peak_transmitted_force_N"] > cases["low"]["peak_transmitted_force_N"]
     forward = summary["critical_speeds"]["forward_rad_per_s"]
     assert any(50.0 < w < 400.0 for w in forward)  # a forward critical speed inside the ramp
     assert all(record["status"] == "done" for record in _run_record(quick_run)["stages"].values())
@@ -114,10 +114,10 @@ def test_a_rerun_stage_leaves_no_file_of_the_previous_run(quick_run, tmp_path):
 
 def test_resume_reruns_nothing_when_nothing_changed(quick_run, tmp_path):
     out = _copy(quick_run, tmp_path)
-    before = (out / "simulate" / "case_1A.csv").stat().st_mtime_ns
+    before = (out / "simulate" / "case_low.csv").stat().st_mtime_ns
     status, rerun = _rerun(out)
     assert status == 0 and rerun == set()
-    assert (out / "simulate" / "case_1A.csv").stat().st_mtime_ns == before
+    assert (out / "simulate" / "case_low.csv").stat().st_mtime_ns == before
 
 
 @pytest.mark.parametrize(
@@ -145,5 +145,5 @@ def test_a_failing_stage_keeps_earlier_outputs_and_says_why(quick_run, tmp_path,
     record = _run_record(out)["stages"]["simulate"]
     assert record["status"] == "failed" and "film" in record["error"].lower()
     assert (out / "calibrate" / "calibration.json").exists()
-    assert (out / "simulate" / "case_1A.csv").exists()  # the partial case is kept
+    assert (out / "simulate" / "case_low.csv").exists()  # the partial case is kept
     assert "Stage simulate failed" in (out / "report.md").read_text()

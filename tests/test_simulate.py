@@ -30,13 +30,13 @@ def quick_run(tmp_path_factory):
 
 
 def test_simulate_writes_every_case_the_summary_and_the_figures(quick_run):
-    for case in ("1A", "2A", "controlled"):
+    for case in ("low", "high", "controlled"):
         data = read_csv(quick_run / f"case_{case}.csv")
         assert sorted(data) == sorted(COLUMNS)
         assert all(np.all(np.isfinite(v)) for v in data.values())
         assert data["time_s"][-1] == pytest.approx(0.9)   # --quick: 3.6 s scaled by 0.25
     summary = json.loads((quick_run / "summary.json").read_text())
-    assert set(summary["cases"]) == {"1A", "2A", "controlled"}
+    assert set(summary["cases"]) == {"low", "high", "controlled"}
     assert summary["critical_speeds"]["forward_rad_per_s"][0] == pytest.approx(198.5, rel=1e-3)
     for case in summary["cases"].values():
         assert case["complete"] and case["peak_amplitude_m"] > 0
@@ -61,7 +61,7 @@ def test_calibration_file_replaces_the_law(tmp_path):
                  str(calibration), "--set", "current.cases=low"]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["law"] == {"X1_A_per_T": 0.5, "X2_A_per_T_m": 700.0}
-    assert list(summary["cases"]) == ["1A"] and "findings" not in summary
+    assert list(summary["cases"]) == ["low"] and "findings" not in summary
 
 
 def test_film_contact_keeps_the_partial_result_and_fails(tmp_path, capsys):
@@ -73,10 +73,10 @@ def test_film_contact_keeps_the_partial_result_and_fails(tmp_path, capsys):
                    "--set", "fluid.k_tau_Pa_per_T2=0", "--set", "current.cases=low"])
     assert status == 1
     message = capsys.readouterr().err
-    assert "film" in message and "case_1A.csv" in message
-    data = read_csv(out / "case_1A.csv")
+    assert "film" in message and "case_low.csv" in message
+    data = read_csv(out / "case_low.csv")
     summary = json.loads((out / "summary.json").read_text())
-    assert not summary["cases"]["1A"]["complete"] and "error" in summary["cases"]["1A"]
+    assert not summary["cases"]["low"]["complete"] and "error" in summary["cases"]["low"]
     assert 0 < data["time_s"][-1] < 0.9
 
 
@@ -114,11 +114,11 @@ def test_a_crawling_run_is_a_failed_computation_naming_the_budget(tmp_path, caps
     assert status == 1
     message = capsys.readouterr().err
     assert "integrator.max_rhs" in message and 'damper.model = "bilinear"' in message
-    assert "case_2A.csv" in message and len(message.strip().splitlines()) == 1
+    assert "case_high.csv" in message and len(message.strip().splitlines()) == 1
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert not summary["cases"]["2A"]["complete"]
-    assert summary["cases"]["2A"]["rhs_evaluations"] > 2000
-    assert read_csv(tmp_path / "case_2A.csv")["time_s"][-1] < 0.9
+    assert not summary["cases"]["high"]["complete"]
+    assert summary["cases"]["high"]["rhs_evaluations"] > 2000
+    assert read_csv(tmp_path / "case_high.csv")["time_s"][-1] < 0.9
 
 
 @dataclasses.dataclass(frozen=True)

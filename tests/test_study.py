@@ -104,7 +104,7 @@ def test_a_study_row_is_the_run_up_of_its_point_computed_directly(studies):
     law = InductionLaw(X1=row["X1_A_per_T"], X2=row["X2_A_per_T_m"])
     runs = mrcal.simulate(spec.base.with_values(values), law=law,
                           options=mrcal.SimulateOptions(quick=True))
-    high = runs[f"{values['current.high_A']:g}A"]
+    high = runs["high"]
     assert row["high.peak_amplitude_m"] == pytest.approx(high.summary["peak_amplitude_m"],
                                                          rel=1e-9)
     peaks = support_peaks(high.columns)
@@ -122,7 +122,7 @@ def test_point_folders_hold_what_mrcal_run_writes_for_their_stages(studies):
         folder = local.folder / "points" / row["point"]
         for name in ("config.toml", "version.json", "run.json", "report.html", "point.json",
                      "campbell/stage.json", "campbell/critical_speeds.json",
-                     "simulate/stage.json", "simulate/summary.json", "simulate/case_1A.csv"):
+                     "simulate/stage.json", "simulate/summary.json", "simulate/case_low.csv"):
             assert (folder / name).is_file(), name
         assert verify(folder) and verify(folder / "simulate")
         point_study = mrcal.Study.from_toml(folder / "config.toml")
