@@ -41,8 +41,8 @@ def test_simulate_writes_every_case_the_summary_and_the_figures(quick_run):
     for case in summary["cases"].values():
         assert case["complete"] and case["peak_amplitude_m"] > 0
         assert 50.0 <= case["peak_amplitude_speed_rad_per_s"] <= 400.0
-    for name in ("speed", "current_vs_speed", "overlay", "displacement_1A",
-                 "displacement_controlled", "transmitted_force_B2_2A"):
+    for name in ("speed", "current_vs_speed", "overlay", "displacement_low",
+                 "displacement_controlled", "transmitted_force_B2_high"):
         assert (quick_run / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
 
 
