@@ -39,7 +39,8 @@ STATE = (1.0e-3, 0.5e-3, 0.02, -0.05, 1.0)     # eccentric whirl, tau_y > 0, cav
 
 def example_damper(**changes):
     """The test-rig damper of the tests: R 35 mm, L 30 mm, c 2.5 mm, 0.3 Pa s, k_tau 2e4 Pa/T^2."""
-    parameters = dict(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3, yield_stress=QuadraticYieldStress(2e4),
+    parameters = dict(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3,
+                      yield_stress=QuadraticYieldStress(2e4),
                       law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
                       rheology=Bingham())
     parameters.update(changes)

@@ -34,6 +34,7 @@ from mrcal.stages.calibrate import CalibrateOptions, Calibration
 from mrcal.stages.campbell import CampbellResult
 from mrcal.stages.compare import Comparison
 from mrcal.stages.mesh import MeshOptions, MeshResult
+from mrcal.scenario import CurrentCase, Scenario
 from mrcal.stages.run import RunOptions
 from mrcal.stages.simulate import RunStopped, RunUpCase, RunUps, SimulateOptions
 from mrcal import studies as _studies
@@ -131,6 +132,8 @@ compare = _checked(_compare.compare, calibration=_calibration)
 mesh = _checked(_mesh.mesh, study=_STUDY, options=_mesh_options)
 simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
                     options=_kind(SimulateOptions))
+resolve_scenario = _checked(_simulate.resolve_scenario, study=_STUDY, law=_law,
+                            options=_kind(SimulateOptions))
 run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
 parse_study_file = _checked(_studies.parse_study_file, path=_kind(str, os.PathLike))
 run_study = _checked(_studies.run_study, spec=_kind(StudySpec), out=_folder,
@@ -147,4 +150,5 @@ __all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult",
            "RunUpCase", "RunUps", "ScheduleObjective", "SimulateOptions", "Study",
            "StudyOptions", "StudyResult", "StudySpec", "calibrate", "campbell", "compare",
            "default_space", "mesh", "optimize", "parse_study_file", "run", "run_study",
-           "simulate", "BearingMap", "bearing_coefficients", "ross_bearing"]
+           "simulate", "BearingMap", "bearing_coefficients", "ross_bearing", "Scenario",
+           "CurrentCase", "resolve_scenario"]

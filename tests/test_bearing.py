@@ -35,7 +35,8 @@ FILM_RTOL = 1e-4
 
 def newtonian(p_cavitation, rheology=BilinearBingham()):
     """The study's film without yield stress; p_cavitation = p_ambient is the pi-film."""
-    return dataclasses.replace(DAMPER, yield_stress=QuadraticYieldStress(0.0), p_cavitation=p_cavitation,
+    return dataclasses.replace(DAMPER, yield_stress=QuadraticYieldStress(0.0),
+                               p_cavitation=p_cavitation,
                                rheology=rheology)
 
 
@@ -166,7 +167,8 @@ def test_linearised_element_gives_the_time_integrated_orbit_small_yield_stress(o
 
 
 def strong_fluid():
-    return dataclasses.replace(DAMPER, yield_stress=QuadraticYieldStress(1500.0))   # tau_y up to 6 kPa
+    # tau_y up to 6 kPa
+    return dataclasses.replace(DAMPER, yield_stress=QuadraticYieldStress(1500.0))
 
 
 def test_large_yield_stress_locks_the_film_and_the_orbit_creeps():

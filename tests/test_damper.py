@@ -14,7 +14,8 @@ OMEGA = 100.0                                 # rad/s
 
 
 def damper(**changes):
-    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA, yield_stress=QuadraticYieldStress(2e4),
+    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA,
+                      yield_stress=QuadraticYieldStress(2e4),
                       law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
                       rheology=Bingham())
     parameters.update(changes)

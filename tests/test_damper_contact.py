@@ -14,11 +14,12 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from dynamics.film.yield_stress import QuadraticYieldStress
 from dynamics import InductionLaw, ShortMRDamper, example
+from dynamics.film.yield_stress import QuadraticYieldStress
 from dynamics.film.rheology import BilinearBingham, Bingham
 
-RIG = ShortMRDamper(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3, yield_stress=QuadraticYieldStress(2e4),
+RIG = ShortMRDamper(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3,
+                    yield_stress=QuadraticYieldStress(2e4),
                     law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0)
 DAMPERS = {"example": example.damper_example(), "rig": RIG}   # tau_y ~ 0.15-0.6 kPa; 20-80 kPa
 

@@ -13,8 +13,9 @@ STATES = [(1e-3, 0.5e-3, 0.02, -0.05, 1.0),       # eccentric whirl with cavitat
 
 
 def damper(**changes):
-    parameters = dict(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3, yield_stress=QuadraticYieldStress(2e4),
-                      law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
+    parameters = dict(radius=0.035, length=0.03, clearance=2.5e-3, viscosity=0.3,
+                      yield_stress=QuadraticYieldStress(2e4), law=InductionLaw.paper(),
+                      p_ambient=1e5, p_cavitation=0.0,
                       rheology=Bingham())
     parameters.update(changes)
     return ShortMRDamper(**parameters)

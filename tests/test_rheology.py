@@ -42,8 +42,9 @@ class Newtonian:
 
 
 def damper(rheology_, **changes):
-    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA, yield_stress=QuadraticYieldStress(2e4),
-                      law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0,
+    parameters = dict(radius=R, length=L, clearance=C, viscosity=ETA,
+                      yield_stress=QuadraticYieldStress(2e4), law=InductionLaw.paper(),
+                      p_ambient=1e5, p_cavitation=0.0,
                       rheology=rheology_)
     parameters.update(changes)
     return ShortMRDamper(**parameters)
@@ -105,8 +106,9 @@ def test_names_build_the_builtin_rheologies():
 
 
 def test_the_default_damper_is_the_command_lines_bilinear_film():
-    d = ShortMRDamper(radius=R, length=L, clearance=C, viscosity=ETA, yield_stress=QuadraticYieldStress(2e4),
-                      law=InductionLaw.paper(), p_ambient=1e5, p_cavitation=0.0)
+    d = ShortMRDamper(radius=R, length=L, clearance=C, viscosity=ETA,
+                      yield_stress=QuadraticYieldStress(2e4), law=InductionLaw.paper(),
+                      p_ambient=1e5, p_cavitation=0.0)
     assert d.rheology == BilinearBingham(DEFAULT_KAPPA) and d.model == "bilinear"
     assert DEFAULT_KAPPA == defaults.KAPPA.value == 1e3
 

@@ -140,3 +140,12 @@ def test_the_damper_takes_a_yield_stress_law_and_no_k_tau():
     assert math.isclose(build_scenario(mrcal.Study.default().with_values(
         {"fluid.yield_stress": "MRF-132DG"})).damper.yield_stress.tau_y(np.array(0.5)), 27.9e3,
         rel_tol=2e-3)  # the published curve's 27.9 kPa at 0.5 T (tests/test_realistic.py)
+
+
+def test_the_api_resolves_the_scenario_simulate_runs():
+    quick = mrcal.SimulateOptions(quick=True)
+    scenario = mrcal.resolve_scenario(mrcal.Study.default(), options=quick)
+    assert isinstance(scenario, mrcal.Scenario) and scenario.time_scale == 0.25
+    assert scenario.end_time == pytest.approx(0.9)
+    with pytest.raises(mrcal.ArgumentError, match="study"):
+        mrcal.resolve_scenario(None)

@@ -17,8 +17,9 @@ yield envelope; the force is set-valued there and its limit as |v| -> 0 depends 
 v. ``force`` returns 0 N at v = 0 exactly (the centre of the set, sign(0) = 0), and the pressure
 is p_A. The bilinear model (:class:`BilinearBingham`) is continuous there: F -> 0 linearly with v.
 
-Current: the yield-stress law depends on |B| only (tau_y = k_tau B^2 for the paper's), so the sign of the current does not matter and a
-negative current is accepted: it gives the same force as its magnitude.
+Current: the yield-stress law depends on |B| only (tau_y = k_tau B^2 for the paper's), so the
+sign of the current does not matter and a negative current is accepted: it gives the same force
+as its magnitude.
 
 Accuracy of the circumferential quadrature (``nodes`` = 16, the default), MEASURED as the worst
 relative force error against the same film at 400 nodes (converged: 400 and 800 nodes agree to

@@ -205,7 +205,8 @@ def figure_rotor(rotor, damper):
     """
     fig, ax = subplots(figsize=(8.5, 4.8))
     supports = np.asarray(rotor["support_positions_m"], dtype=float) * 1e3
-    stiffness = np.broadcast_to(np.asarray(rotor["cage_stiffness_N_per_m"], dtype=float), supports.shape)
+    stiffness = np.broadcast_to(np.asarray(rotor["cage_stiffness_N_per_m"], dtype=float),
+                                supports.shape)
     span = supports.max() - supports.min()
     ends = (supports.min() - 0.15 * span, supports.max() + 0.15 * span)
     shaft = 0.04 * span

@@ -255,6 +255,21 @@ def case_summary(columns, result):
             "steps": result.n_steps}
 
 
+def resolve_scenario(study, law=None, options=SimulateOptions()):
+    """The resolved :class:`~mrcal.scenario.Scenario` that :func:`simulate` would run: the
+    rotor, the damper with its laws, the profiles, the cases by role and the derived facts
+    (``.speed_range``, ``.can_stick``, ``.summary()``); computes nothing.
+
+    Parameters
+    ----------
+    study : mrcal.config.Study
+    law : dynamics.InductionLaw, optional
+        B(h, I); default the [damper] X1, X2 of the study.
+    options : SimulateOptions
+    """
+    return build_scenario(study, law, options.quick)
+
+
 def simulate(study, law=None, options=SimulateOptions()):
     """Run the run-up cases of ``study``; writes no file.
 
@@ -342,7 +357,8 @@ def _coil_summary(study, scenario, summary, cases, coil):
 def _log_case(case, wall_time):
     s = case.summary
     log.info("%s: peak orbit %.1f µm at %.0f rad/s, peak transmitted force %.1f N (%.1f s)",
-             case.label or case.name, s["peak_amplitude_m"] * 1e6, s["peak_amplitude_speed_rad_per_s"],
+             case.label or case.name, s["peak_amplitude_m"] * 1e6,
+             s["peak_amplitude_speed_rad_per_s"],
              s["peak_transmitted_force_N"], wall_time)
 
 
