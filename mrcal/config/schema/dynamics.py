@@ -80,9 +80,10 @@ def build_speed(study, time_scale=1.0):
     return SPEED_PROFILES[s["profile"]](study, s, time_scale), s["end_time"] * time_scale
 
 
-def build_currents(study, time_scale=1.0):
-    """``{role: CurrentCase}`` of the cases [current] asks for, in run order."""
-    c, levels = study.si("current"), build_levels(study)
+def build_currents(study, time_scale=1.0, levels=None):
+    """``{role: CurrentCase}`` of the cases [current] asks for, in run order (``levels``: the
+    study's :func:`build_levels`, if already built)."""
+    c, levels = study.si("current"), levels or build_levels(study)
 
     def constant(role):
         profile = study.build("current", ConstantCurrent,
@@ -178,10 +179,10 @@ def build_scenario(study, law=None, quick=False):
     law = build_law(study) if law is None else law
     scale = QUICK_TIME_SCALE if quick else 1.0
     speed, end_time = build_speed(study, scale)
-    s = study.si("speed")
+    s, levels = study.si("speed"), build_levels(study)
     return Scenario(
         rotor=study.build("rotor", RigidRotor), damper=build_damper(study, law), speed=speed,
-        end_time=end_time, cases=build_currents(study, scale), levels=build_levels(study),
+        end_time=end_time, cases=build_currents(study, scale, levels), levels=levels,
         settings=study.build("integrator", IntegratorSettings),
         bearing_stiffness=study.si("rotor")["bearing_stiffness"],
         campbell_speeds=np.linspace(0.0, s["campbell_max_speed"],
