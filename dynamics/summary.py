@@ -13,7 +13,8 @@ class Summarised:
     """Mixin giving a (dataclass) object ``summary()`` from its class's ``SUMMARY`` table.
 
     ``SUMMARY`` maps an attribute name to its unit suffix (``"kg"``, ``"rad_per_s"``; ``""``
-    for a pure number or a name). Nested objects with a ``summary()`` are summarised in turn.
+    for a pure number or a name). Nested objects with a ``summary()`` are summarised in turn;
+    an attribute that is None (an option not taken) is left out.
     """
 
     SUMMARY = {}
@@ -22,7 +23,9 @@ class Summarised:
         """``{"kind": class name, "<attribute>_<unit>": value, ...}``, JSON-ready, SI."""
         out = {"kind": type(self).__name__}
         for name, unit in self.SUMMARY.items():
-            out[f"{name}_{unit}" if unit else name] = plain(getattr(self, name))
+            value = getattr(self, name)
+            if value is not None:
+                out[f"{name}_{unit}" if unit else name] = plain(value)
         return out
 
 

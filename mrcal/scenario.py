@@ -170,4 +170,4 @@ class Scenario:
                 "campbell_max_speed_rad_per_s": float(self.campbell_speeds[-1]),
                 "campbell_points": int(self.campbell_speeds.size),
                 "min_film_m": self.min_film, "can_stick": self.can_stick,
-                "drive": plain(self.drive)}
+                **({"drive": plain(self.drive)} if self.drive is not None else {})}

@@ -302,6 +302,7 @@ def test_the_report_tells_the_saturation_story_with_the_run_up_currents(nonlinea
     from mrcal.io.output import save_figure
     from mrcal.report import calibration_figures as figures
     from mrcal.report.document import Figure, Heading
+    from mrcal.config.schema.dynamics import resolved_scenario
     from mrcal.report.page import (_figure_blocks, draw_report_figures, paper_figures,
                                    saturation_blocks)
 
@@ -314,12 +315,13 @@ def test_the_report_tells_the_saturation_story_with_the_run_up_currents(nonlinea
                 "bh_curves.png", dpi=40)
     draw_report_figures(study.with_values({"outputs.dpi": 40}), out)
     assert (out / "report" / "saturation_at_run_currents.png").read_bytes()[:4] == b"\x89PNG"
-    [paragraph] = saturation_blocks(out, study)
+    scenario = resolved_scenario(study).summary()
+    [paragraph] = saturation_blocks(out, scenario)
     for current in (0.005, 0.04):
         assert f"{current:g} A: {float(law.B(1e-3, current)):.3g} T" in paragraph.text
     knee = json.loads((out / "calibrate" / "calibration.json").read_text())["knee_B_T"]["steel"]
     assert f"knee {knee:.3g} T" in paragraph.text
-    blocks = _figure_blocks(out, paper_figures({}), study)
+    blocks = _figure_blocks(out, paper_figures({}), scenario)
     headings = [b.anchor for b in blocks if isinstance(b, Heading)]
     assert headings.index("sec-saturation") == headings.index("sec-fit") + 1
     shown = [b.anchor for b in blocks if isinstance(b, Figure)]

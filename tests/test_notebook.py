@@ -26,7 +26,7 @@ study = mrcal.Study.default().with_values({"speed.end_time_s": 0.2, "speed.ramp_
     "cal = mrcal.calibrate(study, mrcal.CalibrateOptions(quick=True))\ncal",
     "camp = mrcal.campbell(study)\ncamp",
     "runs = mrcal.simulate(study, law=cal.law, options=mrcal.SimulateOptions(quick=True))\nruns",
-    "runs['1A']",
+    "runs['low']",
     "mrcal.compare(cal)",
     "fig = runs.plot()\nfig",
     "cal.plot()",

@@ -208,10 +208,11 @@ def test_one_figure_states_how_weak_the_default_fluid_is_everywhere(report):
 
 
 def test_the_rotor_drawing_follows_the_configuration():
-    study = Study.default()
-    rotor, damper = study.si("rotor"), study.si("damper")
+    from mrcal.config.schema.dynamics import resolved_scenario
+    scenario = resolved_scenario(Study.default())
+    rotor, damper = scenario.rotor.summary(), scenario.damper.summary()
     for positions in ((-0.20, 0.25), (-0.10, 0.40)):
-        fig = figure_rotor({**rotor, "support_positions": positions}, damper)
+        fig = figure_rotor({**rotor, "support_positions_m": positions}, damper)
         labels = {t.get_text().split("\n")[0]: t.get_position()[0] for t in fig.axes[0].texts}
         assert labels["B1"] == pytest.approx(1e3 * positions[0])
         assert labels["B2"] == pytest.approx(1e3 * positions[1])

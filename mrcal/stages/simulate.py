@@ -120,7 +120,11 @@ class RunUps(Displayed, Mapping):
     coil: dict = dataclasses.field(default_factory=dict)  # case -> coil columns ('rl' only)
 
     def __getitem__(self, name):
-        return self.cases[name]
+        try:
+            return self.cases[name]
+        except KeyError:
+            raise KeyError(f"{name!r}: no such case; the cases are named by role: "
+                           f"{', '.join(self.cases) or 'none'}") from None
 
     def __iter__(self):
         return iter(self.cases)
