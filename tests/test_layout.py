@@ -25,14 +25,14 @@ def test_package_imports_nothing_downstream(package):
 
 def test_physics_keys_are_read_only_by_the_configuration():
     """Downstream code takes the resolved Scenario (or a builder's object), never a physics
-    section of the configuration: ``study.si(`` outside mrcal/config/ reads only [outputs] and
-    [limits] (issue 23: the report's speed range, the fluid caveat and the optimiser's bounds
-    were each a re-derivation that went wrong)."""
+    section of the configuration: ``study.si(`` (or any ``.si(`` of a study) outside
+    mrcal/config/ reads only [outputs] and [limits] (issue 23: the report's speed range, the
+    fluid caveat and the optimiser's bounds were each a re-derivation that went wrong)."""
     import re
     from pathlib import Path
 
     root = Path(__file__).resolve().parent.parent / "mrcal"
-    call = re.compile(r"study\.si\((.*?)\)")
+    call = re.compile(r"\.si\((.*?)\)")
     offending = []
     for path in sorted(root.rglob("*.py")):
         if root / "config" in path.parents:

@@ -331,10 +331,10 @@ class StudySpec:
 
     def estimated_seconds(self):
         """A rough single-core cost of the run-ups of the study, s."""
-        speed, current = self.base.si("speed"), self.base.si("current")
-        scale = 0.25 if self.quick else 1.0
-        cases = 3 if current["cases"] == "paper" else 1
-        return self.design.count() * cases * speed["end_time"] * scale * WALL_PER_SIMULATED_S
+        from mrcal.config.schema.dynamics import resolved_scenario
+        scenario = resolved_scenario(self.base, quick=self.quick)
+        return (self.design.count() * len(scenario.cases) * scenario.end_time
+                * WALL_PER_SIMULATED_S)
 
     def check_size(self):
         """Refuse more points than ``max_points``, with the cost estimate."""
