@@ -16,7 +16,7 @@ import argparse
 import time
 from pathlib import Path
 
-from dynamics import example
+from dynamics.rotor import response
 from dynamics.rotor.runup import RunUp
 from dynamics.rotor.stick import integration
 
@@ -55,7 +55,7 @@ def run(study, law, model, case):
     runner.advance_to(setup.end_time)
     result = runner.result()
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    return wall, cpu, result, example.peak(result.outputs(system))
+    return wall, cpu, result, response.peak(result.outputs(system))
 
 
 def main(argv=None):

@@ -22,6 +22,7 @@ import time
 import numpy as np
 
 from dynamics import example
+from dynamics.rotor import response
 from dynamics.rotor.integrate import IntegratorSettings, integrate, outputs
 from dynamics.rotor.runup import RunUp
 
@@ -71,7 +72,7 @@ def cases_table(baseline=False):
         integration += wall
         cpu += result.cpu_time
         rhs_total += result.n_rhs + 9 * result.n_jac
-        peaks[name] = example.peak(columns)["peak_amplitude_m"]
+        peaks[name] = response.peak(columns)["peak_amplitude_m"]
         print(f"{name:<11} {wall:7.2f} {result.time[-1] / wall:12.3f} {result.n_rhs:6d} "
               f"{result.n_jac:5d} {(result.n_rhs + 9 * result.n_jac) / wall:8.0f} "
               f"{t_out:9.2f} {peaks[name] * 1e6:10.5f}")
@@ -97,7 +98,7 @@ def integrators():
         result, wall, _, columns = run(example.current_cases()["1A"],
                                        dataclasses.replace(SETTINGS, method=method),
                                        time_scale=0.25)
-        peak = example.peak(columns)["peak_amplitude_m"]
+        peak = response.peak(columns)["peak_amplitude_m"]
         reference = reference or wall
         print(f"  {method:<7} wall {wall:6.2f} s ({wall / reference:5.2f} x LSODA)  RHS "
               f"{result.n_rhs:6d}  Jac {result.n_jac:5d}  "
@@ -110,7 +111,7 @@ def convergence(peaks):
         changes = []
         for name, current in example.current_cases().items():
             _, _, _, columns = run(current, **kwargs)
-            changes.append(example.peak(columns)["peak_amplitude_m"] / peaks[name] - 1.0)
+            changes.append(response.peak(columns)["peak_amplitude_m"] / peaks[name] - 1.0)
         text = ", ".join(f"{n} {100 * c:+.3f} %" for n, c in zip(peaks, changes))
         print(f"peak amplitude change with {label}: {text} (issue: < 2 %)")
 

@@ -15,6 +15,7 @@ from dynamics import example
 from dynamics.coil import (Coil, CoilDrive, ConstantInductance, CopperWire, FluidLag, PIAmplifier,
                            TabulatedFluxLinkage)
 from dynamics.coil.drive import command_breaks
+from dynamics.rotor.response import peak
 from dynamics.rotor.integrate import integrate, outputs
 from dynamics.rotor.profiles import ConstantSpeed, CurrentVsTime
 from dynamics.rotor.runup import RunUp, _generic_rhs
@@ -139,7 +140,7 @@ SCALE = 0.25  # the --quick run-up
 def controlled_peaks(current):
     speed = example.speed_example(SCALE)
     system = RunUp(example.rotor_example(), (example.damper_example(),) * 2, speed, current)
-    return example.peak(outputs(system, integrate(system, example.end_time_example(SCALE))))
+    return peak(outputs(system, integrate(system, example.end_time_example(SCALE))))
 
 
 def test_a_fast_coil_reproduces_the_ideal_peaks():

@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 from dynamics import example
+from dynamics.rotor import response
 from dynamics.rotor.campbell import campbell
 from dynamics.rotor.integrate import IntegratorSettings, integrate, outputs
 from dynamics.rotor.runup import RunUp
+from mrcal.report import findings
 
 SETTINGS = IntegratorSettings(method="LSODA", rtol=example.RTOL.value, atol=example.ATOL.value,
                               record_interval=example.RECORD.value,
@@ -36,7 +38,7 @@ def cases():
 @pytest.fixture(scope="module")
 def numbers(cases):
     critical = campbell(example.rotor_example(), np.linspace(0, 600, 601)).forward_critical
-    return example.findings(cases, example.speed_example(), critical,
+    return findings.finding_numbers(cases, example.speed_example(), critical,
                             example.CURRENT["low"].value)
 
 
@@ -59,12 +61,12 @@ def test_the_campbell_finding_is_judged_by_the_peak_speed(cases, numbers):
     # the largest 1 A orbit comes after the critical speed (damping and the sweep rate push it
     # up, 234 against 198 rad/s): on the paper rig this finding fails by the peak (a
     # reproduction: no margin asked), while its lag passes 90 degrees at the critical speed
-    peak_speed = example.peak(cases["1A"])["peak_amplitude_speed_rad_per_s"]
+    peak_speed = response.peak(cases["1A"])["peak_amplitude_speed_rad_per_s"]
     assert numbers["peak_amplitude_speed_low_rad_per_s"] == peak_speed
     critical = numbers["critical_rad_per_s"]
     assert numbers["peak_vs_campbell"] == pytest.approx(abs(peak_speed - critical) / critical)
     assert critical < peak_speed < example.speed_example().omega_end
-    assert example.verdicts(numbers)["campbell"] == "fails"
+    assert findings.verdicts(numbers)["campbell"] == "fails"
 
 
 def test_2A_gives_a_smaller_peak_and_a_larger_force_at_top_speed(numbers):
@@ -90,8 +92,8 @@ def test_controlled_current_keeps_the_2A_band_peak_and_the_1A_force(numbers):
 
 
 def test_every_finding_but_the_campbell_one_holds_on_the_paper_rig(numbers):
-    verdicts = example.verdicts(numbers)
-    assert set(verdicts) == set(example.FINDINGS)
+    verdicts = findings.verdicts(numbers)
+    assert set(verdicts) == set(findings.FINDINGS)
     assert {k for k, v in verdicts.items() if v != "holds"} == {"campbell"}
 
 
@@ -101,16 +103,16 @@ def test_the_films_stay_open_and_the_backward_critical_speed_is_not_excited(case
     clearance = example.DAMPER["clearance"].value
     speed = example.speed_example()
     for col in cases.values():
-        assert example.orbit_radius(col).max() < 0.5 * clearance
-    lag = example.phase_lag(cases["1A"], speed)
-    radius = example.orbit_radius(cases["1A"])
+        assert response.orbit_radius(col).max() < 0.5 * clearance
+    lag = response.phase_lag(cases["1A"], speed)
+    radius = response.orbit_radius(cases["1A"])
     large = radius[1:] > 0.2 * radius.max()   # below that the film sticks and the lag is noise
     assert np.count_nonzero(large & (lag[1:] >= np.pi / 2) & (lag[:-1] < np.pi / 2)) == 1
     assert lag[-1] > 0.75 * np.pi   # well past the critical speed: towards anti-phase
 
 
 def _peaks(columns):
-    return np.array([example.peak(c)["peak_amplitude_m"] for c in columns.values()])
+    return np.array([response.peak(c)["peak_amplitude_m"] for c in columns.values()])
 
 
 @pytest.mark.slow

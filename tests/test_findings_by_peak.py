@@ -1,18 +1,18 @@
-"""The paper's findings judged by the amplitude peaks (dynamics.example.findings), on synthetic
-run-ups whose peaks, forces and currents are known by construction: each number against its
-closed form, each verdict flipping where its bound is crossed, and the marginal band."""
+"""The paper's findings judged by the amplitude peaks (mrcal.report.findings.finding_numbers), on
+synthetic run-ups whose peaks, forces and currents are known by construction: each number against
+its closed form, each verdict flipping where its bound is crossed, and the marginal band."""
 
 import numpy as np
 import pytest
 
-from dynamics import example
+from mrcal.report import findings
 
 T = np.linspace(0.0, 11.0, 11001)
 OMEGA = np.minimum(50.0 + 35.0 * T, 400.0)      # 50 -> 400 rad/s (0.035 per sample), then held
 CRITICAL = 200.0
 # the rotation angle: the orbits below whirl forward, synchronously
 ANGLE = np.concatenate([[0.0], np.cumsum(0.5 * (OMEGA[1:] + OMEGA[:-1]) * np.diff(T))])
-BAND = (CRITICAL * (1 - example.NEAR_CRITICAL), CRITICAL * (1 + example.NEAR_CRITICAL))
+BAND = (CRITICAL * (1 - findings.NEAR_CRITICAL), CRITICAL * (1 + findings.NEAR_CRITICAL))
 
 
 def hump(omega, centre, height, width=20.0, base=0.0):
@@ -55,7 +55,7 @@ def rig(low_peak=210.0, high_top_force=150.0, controlled_peak=215.0, controlled_
 
 
 def numbers(columns):
-    return example.findings(columns, None, [CRITICAL, 450.0], 1.0)
+    return findings.finding_numbers(columns, None, [CRITICAL, 450.0], 1.0)
 
 
 def test_the_numbers_are_those_built_in():
@@ -86,51 +86,51 @@ def test_the_numbers_are_those_built_in():
     assert top["top_speed_damper_B2_N"] == pytest.approx(150.0, rel=1e-9)
     assert top["top_speed_transmitted_N"] == pytest.approx(150.0, rel=1e-9)
     assert n["forces"]["low"]["near_critical_damper_B2_N"] == pytest.approx(120.0, rel=1e-5)
-    assert set(example.verdicts(n).values()) == {"holds"}
-    margins = example.margins(n)
+    assert set(findings.verdicts(n).values()) == {"holds"}
+    margins = findings.margins(n)
     assert margins["campbell"] == pytest.approx(0.5, abs=2e-3)    # 1 - 0.05 / 0.1
     assert margins["control_band"] == pytest.approx((rho - 0.85) / 0.15, rel=1e-2)
     assert margins["control_band_vs_high"] == pytest.approx((1.15 - 0.3) / 0.15, rel=1e-2)
 
 
 def test_each_finding_fails_where_it_should():
-    assert example.verdicts(numbers(rig(low_peak=240.0)))["campbell"] == "fails"   # 20 % above
+    assert findings.verdicts(numbers(rig(low_peak=240.0)))["campbell"] == "fails"   # 20 % above
     # the 2 A force at top speed below the 1 A one
-    assert example.verdicts(numbers(rig(high_top_force=15.0)))["force"] == "fails"
+    assert findings.verdicts(numbers(rig(high_top_force=15.0)))["force"] == "fails"
     # the controlled case resonates in the band as much as the low-current one
-    v = example.verdicts(numbers(rig(controlled_height=3e-4)))
+    v = findings.verdicts(numbers(rig(controlled_height=3e-4)))
     assert v["control_band"] == "fails" and v["control_band_vs_high"] == "fails"
     assert v["control_overall"] == "marginal"          # 3e-4 / 3e-4: on the bound
 
 
 def test_a_margin_within_five_percent_of_the_bound_is_marginal():
-    assert example.verdict(0.049) == example.verdict(-0.049) == "marginal"
-    assert example.verdict(0.051) == "holds" and example.verdict(-0.051) == "fails"
-    assert example.verdict(None) is None
+    assert findings.verdict(0.049) == findings.verdict(-0.049) == "marginal"
+    assert findings.verdict(0.051) == "holds" and findings.verdict(-0.051) == "fails"
+    assert findings.verdict(None) is None
     # a peak ratio of 0.997 (the nonlinear run's) leaves 0.3 % of its bound: marginal
-    assert example.verdict(example.FINDINGS["amplitude"].bound.margin(0.997)) == "marginal"
+    assert findings.verdict(findings.FINDINGS["amplitude"].bound.margin(0.997)) == "marginal"
 
 
 def test_a_run_up_that_never_nears_the_critical_speed_gives_a_reason():
-    n = example.findings(rig(), None, [1000.0], 1.0)
+    n = findings.finding_numbers(rig(), None, [1000.0], 1.0)
     assert n["control_band_share"] is None
     assert "within 15%" in n["control_band_share_reason"]
-    v = example.verdicts(n)
+    v = findings.verdicts(n)
     assert v["control_band"] is None and "within 15%" in v["control_band_reason"]
 
 
 def test_each_failing_or_marginal_finding_gets_one_sentence_saying_why():
     from mrcal.report.findings import verdict_rows, why_sentences
     n = numbers(rig(high_top_force=15.0, controlled_height=3e-4))
-    summary = {"findings": n, "findings_verdicts": example.verdicts(n),
-               "findings_margins": example.margins(n),
+    summary = {"findings": n, "findings_verdicts": findings.verdicts(n),
+               "findings_margins": findings.margins(n),
                "cases": {"1A": {}, "2A": {}, "controlled": {}}}
     why = dict(why_sentences(summary))
-    failing = {example.FINDINGS[k].claim for k, v in summary["findings_verdicts"].items()
+    failing = {findings.FINDINGS[k].claim for k, v in summary["findings_verdicts"].items()
                if v in ("fails", "marginal")}
     assert set(why) == failing and len(failing) == 4     # force, two control-band, overall
-    force = why[example.FINDINGS["force"].claim]
+    force = why[findings.FINDINGS["force"].claim]
     assert "15 N at 2 A" in force and "21 N at 1 A" in force     # from the numbers
     rows = verdict_rows(summary)
-    assert [r[1] for r in rows] == [f.claim for f in example.FINDINGS.values()]
+    assert [r[1] for r in rows] == [f.claim for f in findings.FINDINGS.values()]
     assert rows[2][0].startswith("✘") and rows[5][0].startswith("≈")

@@ -18,6 +18,7 @@ from dynamics import example
 from dynamics.film.rheology import BilinearBingham, Bingham
 from dynamics.rotor.integrate import Integration, IntegratorSettings
 from dynamics.rotor.rigid import gyroscopic_matrix, kinetic_energy, spring_energy
+from dynamics.rotor.response import peak
 from dynamics.rotor.runup import RunUp
 from dynamics.rotor.stick import (FrictionSet, StickSlipIntegration, StickSlipSettings,
                                   integration)
@@ -320,7 +321,7 @@ def test_stuck_columns_record_which_support_sticks_and_when():
         still = stuck == 1.0
         first = min(t for t, _, kind in result.events if kind == "slip")
         # both stuck: the rotor is at rest exactly (a round-off drift would make the phase lag
-        # of dynamics.example.phase_lag noise, and the resonance undetectable)
+        # of dynamics.rotor.response.phase_lag noise, and the resonance undetectable)
         assert np.all(result.state[:, result.time < first] == 0.0)
         assert np.ptp(columns[f"journal_y_B{i + 1}_m"][still]) < 1e-12
         assert np.all(np.isfinite(columns[f"damper_force_y_B{i + 1}_N"]))
@@ -341,7 +342,7 @@ def test_the_bilinear_run_up_converges_to_the_exact_bingham_run_up(case):
 def _peaks(system):
     run = integration(system, IntegratorSettings(max_rhs=10**6), 3.6)
     run.advance_to(3.6)
-    return example.peak(run.result().outputs(system))
+    return peak(run.result().outputs(system))
 
 
 def test_settings_refuse_nonsense():
@@ -358,11 +359,12 @@ def test_mrcal_simulate_completes_with_the_bingham_film_and_reports_the_findings
     import json
 
     from mrcal.cli import main
+    from mrcal.report.findings import FINDINGS
     assert main(["simulate", "-q", "--out", str(tmp_path), "--set",
                  "damper.model=bingham"]) == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert all(case["complete"] for case in summary["cases"].values())
     # the paper rig: the findings computed and reported (no margin asked); the Campbell one
     # fails by the peak there, as with the bilinear film (tests/test_example.py)
-    assert set(summary["findings_verdicts"]) >= set(example.FINDINGS)
+    assert set(summary["findings_verdicts"]) >= set(FINDINGS)
     assert summary["findings_verdicts"]["amplitude"] == "holds"

@@ -1,6 +1,6 @@
 """The realistic rig of examples/realistic.toml (issues 12 and 21): a commercial MR fluid,
 saturating magnetics and the exact Bingham film. The paper's findings as the rotor's momentum
-balance allows them (dynamics.example.FINDINGS, judged by the amplitude peak, the force at the
+balance allows them (mrcal.report.findings.FINDINGS, judged by the amplitude peak, the force at the
 top-speed hold) each hold with at least a third of their bound left (the margin), at the
 nominal imbalance and at +-10 % of it.
 
@@ -18,7 +18,7 @@ import mrcal
 from dynamics import InductionLaw, example
 from dynamics.film.yield_stress import MRF_132DG_VISCOSITY
 from mrcal.config.schema.dynamics import build_cases, fluid_viscosity
-from mrcal.report.findings import findings
+from mrcal.report.findings import FINDINGS, findings
 from mrcal.stages.calibrate import CalibrateOptions, calibrate
 from mrcal.stages.simulate import simulate
 
@@ -121,13 +121,13 @@ def nominal(law):
 def test_every_finding_holds_with_a_third_of_its_bound_left(nominal):
     _, runs = nominal
     margins, verdicts = _margins(runs)
-    assert set(margins) == set(example.FINDINGS)
+    assert set(margins) == set(FINDINGS)
     # measured (nominal): Campbell 0.48 (the peak 5.2 % above 198.5 rad/s), amplitude 0.67,
     # force 0.70 (1.70 at the top-speed hold), control band 0.97, band against the high peak
     # 7.6, control overall 0.58, away 0.995, backward 0.63
     low = {k: m for k, m in margins.items() if not m >= MARGIN}
     assert not low, f"findings with less than a third of their bound left: {low}"
-    assert set(verdicts[k] for k in example.FINDINGS) == {"holds"}
+    assert set(verdicts[k] for k in FINDINGS) == {"holds"}
 
 
 @pytest.mark.slow
@@ -135,7 +135,7 @@ def test_the_report_states_every_finding_with_its_margin(nominal, tmp_path):
     _, runs = nominal
     runs.save(tmp_path / "simulate")
     sentences = findings(tmp_path)
-    for f in example.FINDINGS.values():
+    for f in FINDINGS.values():
         sentence = next(s for s in sentences if s.startswith(f"“{f.claim}”"))
         assert "**holds**" in sentence and "margin +" in sentence
 

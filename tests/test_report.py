@@ -88,7 +88,7 @@ def _verdict_block(text):
 def verdict_block_checks(text):
     """The verdict block is the first section, names every claim with a verdict, its measure,
     bound and margin, defines the margin once, and gives the peaks of every case."""
-    from dynamics.example import FINDINGS
+    from mrcal.report.findings import FINDINGS
     assert text.index("<h2") == text.index('<h2 id="verdict">')      # the first section
     block = _verdict_block(text)
     for f in FINDINGS.values():

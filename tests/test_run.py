@@ -65,7 +65,7 @@ def test_report_embeds_every_figure(quick_run):
     # every finding holds on the paper rig but the Campbell one, judged by the amplitude peak
     # (issue 21: the 1 A peak lies well above the critical speed); the realistic rig's margins
     # are asserted in tests/test_realistic.py
-    from dynamics.example import FINDINGS
+    from mrcal.report.findings import FINDINGS
     campbell = FINDINGS["campbell"].claim
     judged = [line for line in markdown.splitlines() if campbell not in line]
     assert "**assumed**" in markdown and "does not hold" not in "\n".join(judged)

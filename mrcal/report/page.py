@@ -18,7 +18,7 @@ import numpy as np
 
 from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
-from mrcal.report import findings as findings_module
+from mrcal.report.findings import paragraph as findings_module
 from mrcal.report.coil_section import coil_blocks
 from mrcal.report.inductance_section import axisymmetric_blocks, inductance_blocks
 from mrcal.report.document import (Contents, Details, Figure, Finding, Heading, Links, Paragraph,
@@ -128,7 +128,7 @@ def paper_figures(case_names):
 FINDING_FIGURES = (
     ("proportional to I", "fig8"), ("approximates the FEM induction", "fig9"),
     ("fitted constants", "fig9"), ("passes the critical speeds", "fig12"),
-    # the run-up findings (dynamics.example.FINDINGS)
+    # the run-up findings (mrcal.report.findings.FINDINGS)
     ("passed where the Campbell", "overlay"), ("More current gives a smaller", "fig13"),
     ("force transmitted into the foundation", "fig16"), ("controlled", "fig18"),
     ("Away from the window", "fig18"), ("counter-rotating", "orbits"),

@@ -9,7 +9,7 @@ their y-scale, so the cases compare by eye.
 import numpy as np
 from matplotlib.patches import Circle, Rectangle
 
-from dynamics import example
+from dynamics.rotor import response
 from mrcal.report.canvas import subplots
 
 UM = 1e6  # m -> µm on the axes
@@ -135,8 +135,8 @@ def figure_overlay(columns, critical):
     """Orbit radius and largest transmitted force of every case against speed."""
     fig, (top, bottom) = subplots(2, 1, figsize=(7, 6), sharex=True)
     for name, col in columns.items():
-        top.plot(col["omega_rad_per_s"], example.orbit_radius(col) * UM, lw=0.8, label=name)
-        bottom.plot(col["omega_rad_per_s"], example.transmitted_force(col), lw=0.8, label=name)
+        top.plot(col["omega_rad_per_s"], response.orbit_radius(col) * UM, lw=0.8, label=name)
+        bottom.plot(col["omega_rad_per_s"], response.transmitted_force(col), lw=0.8, label=name)
     top_speed = max(col["omega_rad_per_s"].max() for col in columns.values())
     for axis in (top, bottom):
         for key, style in (("forward_rad_per_s", "k--"), ("backward_rad_per_s", "k:")):

@@ -2,7 +2,7 @@
 
 :func:`simulate` computes and writes nothing. :meth:`RunUps.save` writes one CSV per case
 (``case_<name>.csv``, SI columns), ``summary.json`` (peak amplitude and its speed, peak
-transmitted force, critical speeds, the paper's findings (dynamics.example.FINDINGS) with their
+transmitted force, critical speeds, the paper's findings (mrcal.report.findings.FINDINGS) with their
 numbers, margins and verdicts) and figures like the paper's figures 11,
 13-18 plus an overlay of the cases. If the film closes or the solver stalls or fails,
 :func:`simulate` raises :class:`RunStopped`, whose ``partial`` holds the cases so far (the
@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from dynamics import example
 from dynamics.errors import FilmContactError
 from dynamics.film.law import InductionLaw
 from dynamics.rotor.integrate import IntegrationFailure
 from dynamics.rotor.stick import integration
 from dynamics.rotor.runup import RunUp
+from dynamics.rotor import response
 from mrcal.calibration.record import load_law
 from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_cases, build_law
 from mrcal.errors import ConfigError
@@ -31,6 +31,7 @@ from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
 from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
+from mrcal.report import findings
 from mrcal.stages import COMMANDS
 from mrcal.stages.coil_drive import (coil_response, drive_summary, peaks_side_by_side,
                                      switch_delays)
@@ -237,7 +238,7 @@ def run_case(setup, system, name):
 
 def case_summary(columns, result):
     """Peak numbers and solver statistics of one case."""
-    return {**example.peak(columns), "complete": result.complete,
+    return {**response.peak(columns), "complete": result.complete,
             "simulated_time_s": float(result.time[-1]), "wall_time_s": result.wall_time,
             "rhs_evaluations": result.n_rhs, "jacobian_evaluations": result.n_jac,
             "steps": result.n_steps}
@@ -354,7 +355,7 @@ def _stopped(study, summary, cases, name, system, error):
                       RunUps(study, cases, summary), name)
 
 
-# the findings of summary.json (example.FINDINGS): the numbers, the share of each bound left
+# the findings of summary.json (findings.FINDINGS): the numbers, the share of each bound left
 # and the verdicts (holds, fails, marginal)
 FINDING_KEYS = ("findings", "findings_margins", "findings_verdicts")
 
@@ -365,13 +366,13 @@ def _findings(study, setup, cases, critical):
     if not all(n in cases for n in names):
         return {}
     roles = dict(zip(("1A", "2A", "controlled"), (cases[n].columns for n in names)))
-    numbers = example.findings(roles, setup.speed, critical["forward_rad_per_s"], c["low"])
+    numbers = findings.finding_numbers(roles, setup.speed, critical["forward_rad_per_s"], c["low"])
     rotor = study.si("rotor")
     if numbers.get("critical_rad_per_s"):    # what a held rotor transmits there, m e omega_c^2
         numbers["imbalance_force_critical_N"] = (rotor["mass"] * rotor["eccentricity"]
                                                  * numbers["critical_rad_per_s"] ** 2)
-    verdicts = example.verdicts(numbers)
-    margins = example.margins(numbers)
+    verdicts = findings.verdicts(numbers)
+    margins = findings.margins(numbers)
     margins.update({k: v for k, v in verdicts.items() if k.endswith("_reason")})  # beside a None
     return {"findings": numbers, "findings_margins": margins, "findings_verdicts": verdicts}
 

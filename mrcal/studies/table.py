@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from dynamics import example
 from mrcal.io.output import read_csv, read_json, write_csv, write_json
+from mrcal.report import findings
 
 ROLES = ("low", "high", "controlled", "time_table")
 SUPPORTS = ("B1", "B2")
@@ -20,7 +20,7 @@ CASE_COLUMNS = ("peak_amplitude_m", "peak_amplitude_speed_rad_per_s",
                 *(f"peak_force_{b}_N" for b in SUPPORTS))
 CRITICAL = tuple(f"{kind}_critical_{i}_rad_per_s" for kind in ("forward", "backward")
                  for i in (1, 2))
-FINDINGS = tuple(example.FINDINGS)  # the columns holds.<key>: holds, fails or marginal
+FINDINGS = tuple(findings.FINDINGS)  # the columns holds.<key>: holds, fails or marginal
 TIMING_COLUMNS = ("wall_time_s",)  # differ between runs of the same study
 
 
