@@ -128,6 +128,30 @@ def fit_nonlinear(film_thickness, current, induction, start=None):
     return LawFit(float(x1), float(x2_mm * 1e3), ci, residuals, r2, "nonlinear B")
 
 
+def fit_table(table, rows=None):
+    """Both fits of the mean |B| of an induction table.
+
+    Parameters
+    ----------
+    table : dict of str to ndarray, shape (n,)
+        The sweep's induction table, with ``film_thickness_m`` (m), ``current_A`` (A) and
+        ``B_mean_abs_T`` (T).
+    rows : ndarray of bool, shape (n,), optional
+        The rows to fit (default all).
+
+    Returns
+    -------
+    dict
+        ``{"linear": LawFit, "nonlinear": LawFit}``: :func:`fit_linear`, and
+        :func:`fit_nonlinear` started from it.
+    """
+    h, i, b = table["film_thickness_m"], table["current_A"], table["B_mean_abs_T"]
+    if rows is not None:
+        h, i, b = h[rows], i[rows], b[rows]
+    linear = fit_linear(h, i, b)
+    return {"linear": linear, "nonlinear": fit_nonlinear(h, i, b, start=linear)}
+
+
 # The paper's constants have one source, the induction law of the run-up
 from dynamics.film.law import PAPER_X1, PAPER_X2, PAPER_X2_PRINTED  # noqa: E402,F401
 

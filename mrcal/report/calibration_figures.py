@@ -3,7 +3,7 @@ along the films' mid-lines."""
 
 import numpy as np
 
-from mrcal.calibration.fit import PAPER_X1, PAPER_X2
+from mrcal.calibration.fit import PAPER_X1, PAPER_X2, fit_table
 from mrcal.report.canvas import subplots
 
 # The paper's field figures: concentric at 1 A (fig. 5), the extreme position at 2 A (figs. 6, 7).
@@ -87,7 +87,6 @@ def figure_fit_both(calibration):
     h = table["film_thickness_m"]
     h_line = np.linspace(h.min(), h.max(), 200)
     reference = dict(table, B_mean_abs_T=table["B_linear_reference_T"])
-    from mrcal.stages.calibrate import fit_table
     linear_fit = fit_table(reference)["nonlinear"]
     for k, current in enumerate(currents):
         rows, color = np.isclose(table["current_A"], current), f"C{k}"

@@ -22,7 +22,7 @@ from fem import Axisymmetric, Planar
 from mrcal.calibration import nonlinear
 from mrcal.calibration.axisymmetric import (ConcentricSweep, Formulated, concentric_columns,
                                             difference)
-from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_linear, fit_nonlinear
+from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING, fit_table
 from mrcal.calibration.inductance import CoilFlux, SweepInductance, carrying_coil_flux
 from mrcal.calibration.sweep import induction_table, linear_reference, run_sweep
 from geometry.drawing import Drawing
@@ -243,15 +243,6 @@ class Calibration(Displayed):
                     save_figure(fig, folder / name, dpi=outputs["dpi"])
             write_json(folder / "calibration.json", self.record)
         return folder / "calibration.json"
-
-
-def fit_table(table, rows=None):
-    """Both fits of the mean |B| of the table (of ``rows`` only when given, a bool mask)."""
-    h, i, b = table["film_thickness_m"], table["current_A"], table["B_mean_abs_T"]
-    if rows is not None:
-        h, i, b = h[rows], i[rows], b[rows]
-    linear = fit_linear(h, i, b)
-    return {"linear": linear, "nonlinear": fit_nonlinear(h, i, b, start=linear)}
 
 
 def residual_table(table, fits):
