@@ -69,7 +69,7 @@ def build_parser(command=None):
     """The argument parser: every subcommand, with the options of ``command`` (all of them when
     None). Only the modules of those subcommands are imported, so ``mrcal --help`` and
     ``mrcal --version`` stay instant and a command pays only for its own imports."""
-    from mrcal.stages import COMMANDS
+    from mrcal.stages import COMMANDS, module_name
 
     parser = _Parser(
         prog="mrcal",
@@ -97,7 +97,7 @@ def build_parser(command=None):
         parent = common if entry.uses_config else without_config
         p = sub.add_parser(name, parents=[parent], help=entry.help, description=entry.help)
         if command in (None, name):
-            importlib.import_module(f"mrcal.stages.{name}").add_arguments(p)
+            importlib.import_module(module_name(name)).add_arguments(p)
     return parser
 
 
@@ -159,9 +159,10 @@ def _run(args, argv):
     from mrcal.config.schema import validate
     from mrcal.config.study import Study
     from mrcal.io.folder import locked
+    from mrcal.stages import module_name
 
     module = None if args.command == "config" else \
-        importlib.import_module(f"mrcal.stages.{args.command}")
+        importlib.import_module(module_name(args.command))
     if hasattr(module, "resolve"):  # a subcommand with its own base (mrcal study FILE)
         study = module.resolve(args)
     else:

@@ -8,6 +8,7 @@ import pytest
 
 from mrcal import __version__
 from mrcal.cli import SUBCOMMANDS, main
+from mrcal.stages import module_name
 
 
 def run(argv, capsys):
@@ -38,7 +39,7 @@ def test_subcommand_help_states_its_purpose_options_and_units(name, capsys):
 
     status, out, _ = run([name, "--help"], capsys)
     assert status == 0
-    module = importlib.import_module(f"mrcal.stages.{name}")
+    module = importlib.import_module(module_name(name))
     words = " ".join(out.split())
     assert " ".join(module.HELP.split())[:60] in words
     for option in OWN_OPTIONS[name]:

@@ -160,3 +160,8 @@ X2_READING = (f"the paper prints X2 = {PAPER_X2_PRINTED} A T^-1 m^-1; read liter
               "against the paper's figure 8 and text; a circuit estimate 1/(mu0 * 5 * 240) = 663 "
               f"A/(T m) shows the value is per millimetre: X2 = {PAPER_X2_PRINTED} A/(T mm) = "
               f"{PAPER_X2:.1f} A/(T m)")
+
+PAPER_TARGET = 0.20
+"""Largest relative difference |X - X_paper| / X_paper of a fitted constant (X1, X2) that counts
+as reproducing the paper's: the acceptance band for the default geometry. The compare stage and
+the report's findings judge by it."""

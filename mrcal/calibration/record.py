@@ -14,8 +14,8 @@ import logging
 import math
 from pathlib import Path
 
-from mrcal.config.study import read_small_text
 from mrcal.errors import ConfigError
+from mrcal.io.user_file import read_small_text
 
 OPTION = "--calibration"
 MAX_BYTES = 16 << 20  # a calibration.json is a few kB

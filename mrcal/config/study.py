@@ -11,7 +11,6 @@ import hashlib
 import json
 import logging
 import math
-import stat
 import tomllib
 from pathlib import Path
 
@@ -19,6 +18,7 @@ from collections.abc import Mapping
 
 from mrcal.config import units
 from mrcal.errors import ArgumentError, ConfigError, short_repr
+from mrcal.io.user_file import read_small_text
 
 SOURCES = ("paper", "assumed", "choice")
 CHECKS = (None, "positive", "nonnegative")
@@ -397,6 +397,13 @@ class Study:
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
+    def effective(self):
+        """This study with the values a run uses written out (see
+        :func:`~mrcal.config.schema.dynamics.effective_study`): what config.toml records.
+        Writers of run folders (mrcal.io.provenance) call it, so they import no schema."""
+        from mrcal.config.schema.dynamics import effective_study
+        return effective_study(self)
+
     def to_toml(self, annotate=True):
         """The resolved configuration as TOML text; with ``annotate``, one comment per key."""
         lines = []
@@ -476,31 +483,6 @@ def read_toml(path, option="--config"):
         return tomllib.loads(text)
     except ValueError as error:  # TOMLDecodeError, or an integer of more than 4300 digits
         raise ConfigError(f"{option}: malformed TOML in {path}: {error}") from None
-
-
-def read_small_text(path, option, limit):
-    """The UTF-8 text of the regular file ``path`` of at most ``limit`` bytes, else a
-    :class:`ConfigError` naming ``option``."""
-    try:
-        info = path.stat()
-    except FileNotFoundError:
-        raise ConfigError(f"{option}: file not found: {path}") from None
-    except OSError as error:
-        raise ConfigError(f"{option}: cannot read {path}: {error.strerror}") from None
-    if not stat.S_ISREG(info.st_mode):
-        kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
-        raise ConfigError(f"{option}: {path} is {kind}")
-    if info.st_size > limit:
-        raise ConfigError(f"{option}: {path} has {info.st_size} bytes, more than {limit}")
-    try:
-        with open(path, "rb") as handle:
-            data = handle.read(limit + 1)
-    except OSError as error:
-        raise ConfigError(f"{option}: cannot read {path}: {error.strerror}") from None
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(f"{option}: {path} is not UTF-8 text (byte {error.start})") from None
 
 
 def parse_override(text):

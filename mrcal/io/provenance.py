@@ -25,9 +25,8 @@ def versions():
 
 def write_run_info(out, study, argv=()):
     """Write ``config.toml`` (resolved, annotated, with the values the run used: see
-    :func:`~mrcal.config.schema.dynamics.effective_study`) and ``version.json`` into ``out``."""
-    from mrcal.config.schema.dynamics import effective_study
-    study = effective_study(study)
+    :meth:`~mrcal.config.study.Study.effective`) and ``version.json`` into ``out``."""
+    study = study.effective()
     write_text(out / "config.toml", study.to_toml())
     write_json(out / "version.json", {
         **versions(),

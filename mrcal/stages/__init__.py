@@ -1,9 +1,10 @@
 """The stages of the chain, one module per subcommand (mesh, calibrate, compare, campbell,
-simulate), ``run``, which chains them with resume, and the studies on top (study, optimize).
+simulate, bearing), and ``run``, which chains them with resume. The studies on top (study,
+optimize) run the stages and have their command modules in :mod:`mrcal.studies`.
 
 :data:`COMMANDS` is the light registry the command line reads without importing any stage:
 ``mrcal --help`` and ``mrcal --version`` stay instant, and each command imports only its own
-module.
+module (:func:`module_name`).
 """
 
 from dataclasses import dataclass
@@ -15,6 +16,9 @@ class Command:
 
     help: str
     uses_config: bool = True
+    module: str = ""
+    """The command's module (``add_arguments``, ``options_from``, ``execute``); default
+    ``mrcal.stages.<name>``."""
 
 
 COMMANDS = {
@@ -38,7 +42,7 @@ COMMANDS = {
         'run a parameter study from a study file: a grid or a random / Latin-hypercube sample'
         ' over configuration keys, on a process pool or a Dask cluster (study.csv, figures, '
         "study.html linking every point's report)",
-        uses_config=False),
+        uses_config=False, module="mrcal.studies.study_command"),
     "bearing": Command(
         "the MR damper as a linear bearing: film stiffness and damping of circular centred "
         "orbits over speed, orbit radius and current ([bearing] grid), and the small-"
@@ -46,5 +50,11 @@ COMMANDS = {
     "optimize": Command(
         'optimise the controlled current schedule (window start/end speeds, high and low '
         'current) for the smallest peak orbit under a cap on the transmitted force, by '
-        'differential evolution on a process pool or a Dask cluster'),
+        'differential evolution on a process pool or a Dask cluster',
+        module="mrcal.studies.optimize_command"),
 }
+
+
+def module_name(name):
+    """The module of the subcommand ``name`` (a key of :data:`COMMANDS`)."""
+    return COMMANDS[name].module or f"mrcal.stages.{name}"

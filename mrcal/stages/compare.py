@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from mrcal.errors import ConfigError
-from mrcal.calibration.fit import PAPER_X1, PAPER_X2, X2_READING
+from mrcal.calibration.fit import PAPER_TARGET as TARGET, PAPER_X1, PAPER_X2, X2_READING
 from mrcal.calibration.record import load_calibration
 from mrcal.io.output import write_json, write_text
 from mrcal.io.folder import result_folder
@@ -24,7 +24,6 @@ from mrcal.stages import COMMANDS
 log = logging.getLogger("mrcal")
 
 HELP = COMMANDS["compare"].help
-TARGET = 0.20  # the acceptance band for the default geometry
 
 
 def add_arguments(parser):

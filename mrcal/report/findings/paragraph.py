@@ -6,9 +6,9 @@ conclusion whose stage did not run is reported as not checked.
 
 import numpy as np
 
+from mrcal.calibration.fit import PAPER_TARGET as TARGET_FIT  # bound on |X - X_paper| / X_paper
 from mrcal.io.output import read_csv, read_json
 from mrcal.report.findings.criteria import FINDINGS, MARGINAL
-from mrcal.stages.compare import TARGET as TARGET_FIT  # bound on |X - X_paper| / X_paper
 
 BACKWARD_SHARE = FINDINGS["backward"].bound.limit  # backward whirl below 10 % of the forward
 

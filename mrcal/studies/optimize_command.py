@@ -13,7 +13,7 @@ import math
 from pathlib import Path
 
 from mrcal.errors import ConfigError
-from mrcal.stages.study import add_executor_arguments
+from mrcal.studies.study_command import add_executor_arguments
 from mrcal.stages import COMMANDS
 
 log = logging.getLogger("mrcal")
