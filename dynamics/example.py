@@ -2,8 +2,9 @@
 
 The paper gives only the speeds (50 rad/s, a sine ramp to 400 rad/s), the currents (1 A, 2 A and a
 controlled current) and the magnetic data; every other number below is our assumption, stated with
-its reason beside the value (``Value.reason``). The configuration schema (mrcal/schema/dynamics.py)
-takes its defaults from here, so the example and ``mrcal simulate`` cannot drift apart.
+its reason beside the value (``Value.reason``). The configuration schema
+(mrcal/config/schema/dynamics.py) takes its defaults from here, so the example and
+``mrcal simulate`` cannot drift apart.
 
 What drives the paper's findings (mrcal.report.findings: the criteria, and their numbers measured
 with dynamics.rotor.response; tests/test_example.py):

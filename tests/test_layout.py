@@ -145,7 +145,8 @@ def test_the_report_imports_no_stage_and_no_study():
 def test_the_scan_finds_a_cycle_through_a_lazy_and_a_relative_import(tmp_path):
     # a checker that cannot fail is no check: a package whose cycle closes only inside a
     # function and through a relative import, and one whose attribute import is no edge
-    files = {"pkg/__init__.py": "import importlib\nVERSION = 1\nimportlib.import_module('pkg.top')\n",
+    files = {"pkg/__init__.py": ("import importlib\nVERSION = 1\n"
+                                 "importlib.import_module('pkg.top')\n"),
              "pkg/low/__init__.py": "",
              "pkg/low/a.py": "def f():\n    from pkg.high.b import g\n    return g\n",
              "pkg/high/__init__.py": "from pkg import VERSION\n",

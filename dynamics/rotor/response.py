@@ -1,7 +1,7 @@
 """Measures of a run-up's response, computed from its output columns.
 
 Every function takes ``columns``: the ``{name: ndarray of shape (n,)}`` output columns of one
-run-up (:meth:`dynamics.rotor.runup.RunUp.outputs`), SI values with the unit in the name
+run-up (:func:`dynamics.rotor.integrate.outputs`), SI values with the unit in the name
 (``time_s``, ``omega_rad_per_s``, ``y_m``, ``z_m``, ``current_A``,
 ``transmitted_force_y_<support>_N``, ``damper_force_y_B2_N``, ...), ``n`` samples in time order.
 The paper's findings judge a run-up by these measures (mrcal.report.findings).
