@@ -20,16 +20,18 @@ def spinning(orbit, t=T, omega=OMEGA, **extra):
 def test_orbit_radius_and_phase_lag_of_a_lagging_synchronous_whirl():
     speed, lag = ConstantSpeed(OMEGA, phi_T0=0.3), 2.0
     columns = spinning(1e-4 * np.exp(1j * (speed.angle_at(T) - lag)))
+    # tolerances: rounding of exp and angle of O(1) arguments over 4000 samples, << 1e-9
     assert response.orbit_radius(columns) == pytest.approx(1e-4, rel=1e-12)
     # the lag is defined modulo 2 pi; unwrapped it stays on one branch over the whole run
-    assert np.ptp(response.phase_lag(columns, speed)) < 1e-9
-    first = response.phase_lag(columns, speed)[0]
-    assert (first - lag) % (2 * np.pi) == pytest.approx(0.0, abs=1e-9)
+    lags = response.phase_lag(columns, speed)
+    assert np.ptp(lags) < 1e-9
+    assert np.angle(np.exp(1j * (lags[0] - lag))) == pytest.approx(0.0, abs=1e-9)
 
 
 def test_whirl_components_separate_forward_from_backward():
     # y + i z = F e^{i phi} + B e^{-i phi}; a window of exactly one revolution of uniform samples
-    # averages e^{-+2 i phi} to zero (a sum of roots of unity), so F and B come out to rounding
+    # averages e^{-+2 i phi} to zero (a sum of roots of unity), so F and B come out to rounding:
+    # about 1e-16 * F per sample summed over 200, 1e-12 of B at most; 1e-9 and 1e-7 leave room
     phi = OMEGA * T
     columns = spinning(3e-5 * np.exp(1j * phi) + 1e-6 * np.exp(-1j * phi))
     forward, backward = response.whirl_components(columns, 2 * np.pi / OMEGA)
