@@ -160,3 +160,18 @@ def test_the_scan_finds_a_cycle_through_a_lazy_and_a_relative_import(tmp_path):
                           ("top", "high"), ("pkg", "top")}
     assert edges[("low", "high")] == ["pkg/low/a.py:2"]
     assert cycles(edges) == [["high", "low"]]
+
+
+@pytest.mark.parametrize("command", ["study", "optimize"])
+def test_the_study_commands_help_imports_no_stage_and_no_numerics(command):
+    # the study commands sit above the stages (mrcal.studies); their parser must still cost
+    # only the command registry and their own module: no runner, no stage, no numpy
+    code = ("import sys\nfrom mrcal.cli import build_parser\n"
+            f"build_parser({command!r})\n"
+            "print(' '.join(sorted(sys.modules)))")
+    loaded = set(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                                check=True, cwd=ROOT).stdout.split())
+    assert f"mrcal.studies.{command}_command" in loaded
+    heavy = {m for m in loaded if m.split(".")[0] in ("numpy", "dynamics", "fem", "geometry")
+             or m.startswith(("mrcal.stages.", "mrcal.studies.runner", "mrcal.config"))}
+    assert not heavy, sorted(heavy)
