@@ -39,7 +39,7 @@ def cases():
 def numbers(cases):
     critical = campbell(example.rotor_example(), np.linspace(0, 600, 601)).forward_critical
     return findings.finding_numbers(cases, example.speed_example(), critical,
-                            example.CURRENT["low"].value)
+                                    example.CURRENT["low"].value)
 
 
 def test_example_values_are_documented():
