@@ -22,6 +22,7 @@ import time
 import numpy as np
 
 from dynamics import example
+from dynamics.rotor import response
 from dynamics.rotor.integrate import IntegratorSettings, integrate, outputs
 from dynamics.rotor.runup import RunUp
 
@@ -71,7 +72,7 @@ def cases_table(baseline=False):
         integration += wall
         cpu += result.cpu_time
         rhs_total += result.n_rhs + 9 * result.n_jac
-        peaks[name] = example.peak(columns)["peak_amplitude_m"]
+        peaks[name] = response.peak(columns)["peak_amplitude_m"]
         print(f"{name:<11} {wall:7.2f} {result.time[-1] / wall:12.3f} {result.n_rhs:6d} "
               f"{result.n_jac:5d} {(result.n_rhs + 9 * result.n_jac) / wall:8.0f} "
               f"{t_out:9.2f} {peaks[name] * 1e6:10.5f}")
@@ -94,10 +95,10 @@ def integrators():
     print("integrators on the 1 A case, quick profile (0.9 s simulated):")
     reference = None
     for method in ("LSODA", "Radau", "BDF", "DOP853"):
-        result, wall, _, columns = run(example.current_cases()["1A"],
+        result, wall, _, columns = run(example.current_cases()["low"],
                                        dataclasses.replace(SETTINGS, method=method),
                                        time_scale=0.25)
-        peak = example.peak(columns)["peak_amplitude_m"]
+        peak = response.peak(columns)["peak_amplitude_m"]
         reference = reference or wall
         print(f"  {method:<7} wall {wall:6.2f} s ({wall / reference:5.2f} x LSODA)  RHS "
               f"{result.n_rhs:6d}  Jac {result.n_jac:5d}  "
@@ -110,7 +111,7 @@ def convergence(peaks):
         changes = []
         for name, current in example.current_cases().items():
             _, _, _, columns = run(current, **kwargs)
-            changes.append(example.peak(columns)["peak_amplitude_m"] / peaks[name] - 1.0)
+            changes.append(response.peak(columns)["peak_amplitude_m"] / peaks[name] - 1.0)
         text = ", ".join(f"{n} {100 * c:+.3f} %" for n, c in zip(peaks, changes))
         print(f"peak amplitude change with {label}: {text} (issue: < 2 %)")
 
@@ -119,7 +120,7 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--more", action="store_true", help="integrators and convergence too")
     args = parser.parse_args()
-    run(example.current_cases()["1A"], time_scale=0.01)     # loads the cached kernel
+    run(example.current_cases()["low"], time_scale=0.01)     # loads the cached kernel
     peaks, total, integration = cases_table()
     old_peaks, old_total, old_integration = cases_table(baseline=True)
     print(f"three-case integration, CPU time: compiled {integration:.2f} s, numpy baseline "

@@ -14,7 +14,7 @@ from mrcal.config.schema.dynamics import validate
 
 
 @pytest.mark.parametrize("settings, key", [
-    (["current.low_A=2"], "current.high_A"),                         # both cases named "2A"
+    (["current.low_A=2"], "current.high_A"),                         # low must stay below high
     (["current.high_A=0.5"], "current.high_A"),
     (["damper.min_film_um=1000"], "damper.min_film_um"),            # = the 1 mm clearance
     (["damper.clearance_mm=35"], "damper.clearance_mm"),            # = the 35 mm radius

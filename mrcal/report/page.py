@@ -19,7 +19,7 @@ import numpy as np
 from dynamics.film.yield_stress import QuadraticYieldStress, TabulatedYieldStress
 from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
-from mrcal.report import findings as findings_module
+from mrcal.report.findings import paragraph as findings_module
 from mrcal.report.coil_section import coil_blocks
 from mrcal.report.inductance_section import axisymmetric_blocks, inductance_blocks
 from mrcal.report.document import (Contents, Details, Figure, Finding, Heading, Links, Paragraph,
@@ -130,7 +130,7 @@ def paper_figures(labels):
 FINDING_FIGURES = (
     ("proportional to I", "fig8"), ("approximates the FEM induction", "fig9"),
     ("fitted constants", "fig9"), ("passes the critical speeds", "fig12"),
-    # the run-up findings (dynamics.example.FINDINGS)
+    # the run-up findings (mrcal.report.findings.FINDINGS)
     ("passed where the Campbell", "overlay"), ("More current gives a smaller", "fig13"),
     ("force transmitted into the foundation", "fig16"), ("controlled", "fig18"),
     ("Away from the window", "fig18"), ("counter-rotating", "orbits"),
@@ -184,16 +184,22 @@ def _verdict_blocks(out):
     return blocks
 
 
+def case_label(summary, role):
+    """The label the run's scenario gives the case ``role`` ("1 A"), else the role itself."""
+    cases = (summary.get("scenario") or {}).get("cases", {})
+    return cases.get(role, {}).get("label", role)
+
+
 def force_table(summary):
     """Peak orbit and peak force of each case, and the damper force at B2 beside the total
     transmitted force near the critical speed and at top speed (the paper's figs. 15-16)."""
     forces = summary["findings"].get("forces") or {}
     rows = []
-    for (name, case), role in zip(summary["cases"].items(), ("low", "high", "controlled")):
+    for role, case in summary["cases"].items():
         f = forces.get(role, {})
         cells = [f.get(k) for k in ("near_critical_damper_B2_N", "near_critical_transmitted_N",
                                     "top_speed_damper_B2_N", "top_speed_transmitted_N")]
-        rows.append((name, f"{1e6 * case['peak_amplitude_m']:.1f}",
+        rows.append((case_label(summary, role), f"{1e6 * case['peak_amplitude_m']:.1f}",
                      f"{case['peak_amplitude_speed_rad_per_s']:.1f}",
                      f"{case['peak_transmitted_force_N']:.1f}",
                      *("" if c is None else f"{c:.1f}" for c in cells)))
@@ -577,7 +583,7 @@ def peak_table(folder, summary):
     rows = []
     for name, case in summary.get("cases", {}).items():
         path = folder / f"case_{name}.csv"
-        cells = [name]
+        cells = [case_label(summary, name)]
         if "peak_amplitude_m" in case:
             cells += [f"{case['peak_amplitude_m'] * 1e6:.1f}",
                       f"{case['peak_amplitude_speed_rad_per_s']:.1f}"]

@@ -6,9 +6,9 @@ conclusion whose stage did not run is reported as not checked.
 
 import numpy as np
 
-from dynamics.example import FINDINGS, MARGINAL, whirl_components  # noqa: F401 (re-exported)
+from mrcal.calibration.fit import PAPER_TARGET as TARGET_FIT  # bound on |X - X_paper| / X_paper
 from mrcal.io.output import read_csv, read_json
-from mrcal.stages.compare import TARGET as TARGET_FIT  # bound on |X - X_paper| / X_paper
+from mrcal.report.findings.criteria import FINDINGS, MARGINAL
 
 BACKWARD_SHARE = FINDINGS["backward"].bound.limit  # backward whirl below 10 % of the forward
 
@@ -158,7 +158,9 @@ def _run_summary(out):
 
 
 def _case_labels(summary):
-    return [name.replace("A", " A") for name in list(summary["cases"])[:2]]
+    """The low and the high current's labels ("1 A", "2 A"), from the run's scenario."""
+    cases = (summary.get("scenario") or {}).get("cases", {})
+    return [cases.get(role, {}).get("label", f"{role} current") for role in ("low", "high")]
 
 
 def verdict_rows(summary):
