@@ -124,7 +124,8 @@ def test_each_failing_or_marginal_finding_gets_one_sentence_saying_why():
     n = numbers(rig(high_top_force=15.0, controlled_height=3e-4))
     summary = {"findings": n, "findings_verdicts": findings.verdicts(n),
                "findings_margins": findings.margins(n),
-               "cases": {"low": {}, "high": {}, "controlled": {}}}
+               "cases": {"low": {}, "high": {}, "controlled": {}},
+               "scenario": {"cases": {"low": {"label": "1 A"}, "high": {"label": "2 A"}}}}
     why = dict(why_sentences(summary))
     failing = {findings.FINDINGS[k].claim for k, v in summary["findings_verdicts"].items()
                if v in ("fails", "marginal")}
