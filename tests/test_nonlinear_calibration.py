@@ -51,7 +51,7 @@ def table(nonlinear_run):
 
 
 def test_the_offered_curve_names_are_built_in_curves():
-    assert set(STEEL_CURVES) | set(FLUID_CURVES) <= set(BH_CURVES)
+    assert (set(STEEL_CURVES) | set(FLUID_CURVES)) - {"table"} <= set(BH_CURVES)
 
 
 def test_the_linear_model_is_the_default_and_uses_no_curve():

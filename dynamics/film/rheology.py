@@ -22,7 +22,9 @@ Bingham family's closed forms (:mod:`dynamics.film.bingham`) that the damper ker
 :class:`BilinearBingham` return their nu unless a subclass overrides one of their methods (the
 kernel would silently ignore the override); any other class (no method, or None) is integrated
 through its own array methods (the damper's generic path, slower but the same quadrature).
-:data:`RHEOLOGIES` maps the configuration's ``damper.model`` strings to the classes.
+:data:`RHEOLOGIES` maps the configuration's ``damper.model`` strings to the classes: a registry
+(:class:`dynamics.registry.Registry`) a user extends with ``RHEOLOGIES.register(name, cls)`` or the
+entry-point group ``mrcal.rheologies``; the contract is :class:`dynamics.protocols.Rheology`.
 """
 
 import dataclasses
@@ -32,6 +34,8 @@ import numpy as np
 from dynamics.defaults import KAPPA
 from dynamics.errors import DynamicsError
 from dynamics.film import bingham
+from dynamics.protocols import Rheology
+from dynamics.registry import Registry
 
 DEFAULT_KAPPA = KAPPA.value
 """Default viscosity ratio kappa of the bilinear core (-): the command line's ``damper.kappa``
@@ -184,24 +188,28 @@ def compiled_nu(rheology):
     return compiled() if callable(compiled) else None
 
 
-RHEOLOGIES = {"bingham": Bingham, "bilinear": BilinearBingham}
-"""The configuration's ``damper.model`` names -> rheology classes (``BilinearBingham`` takes
-``kappa``)."""
+RHEOLOGIES = Registry("damper.model", "mrcal.rheologies",
+                      {"bingham": Bingham, "bilinear": BilinearBingham}, contract=Rheology)
+"""The configuration's ``damper.model`` names -> rheology builders: a class (or callable) whose
+parameters named like keys of [damper] (``kappa``) are filled from the configuration; the
+built-ins are the classes, ``BilinearBingham`` taking ``kappa``."""
 
 
-def rheology(model, kappa=DEFAULT_KAPPA):
+def rheology(model: str, kappa: float = DEFAULT_KAPPA) -> Rheology:
     """The rheology named by the configuration's ``damper.model``.
 
     Parameters
     ----------
     model : str
-        "bilinear" or "bingham" (a key of :data:`RHEOLOGIES`).
+        "bilinear", "bingham" or a registered choice (a key of :data:`RHEOLOGIES`).
     kappa : float
-        Viscosity ratio of the bilinear core (-); ignored by "bingham".
+        Viscosity ratio of the bilinear core (-); ignored by "bingham", passed to a registered
+        builder that takes a ``kappa``.
 
     Returns
     -------
-    Bingham or BilinearBingham
+    Rheology
+        Bingham, BilinearBingham or the registered builder's product.
 
     Raises
     ------
@@ -209,5 +217,8 @@ def rheology(model, kappa=DEFAULT_KAPPA):
         An unknown name (``field`` "model") or a bad kappa (``field`` "kappa").
     """
     if model not in RHEOLOGIES:
-        raise DynamicsError("model", f"must be one of {tuple(RHEOLOGIES)}, got {model!r}")
-    return BilinearBingham(kappa) if model == "bilinear" else Bingham()
+        raise DynamicsError("model", f"must be one of {tuple(RHEOLOGIES)}, got {model!r}"
+                            f"{RHEOLOGIES.why_missing(model)}")
+    builder = RHEOLOGIES[model]
+    takes_kappa = "kappa" in getattr(builder, "__dataclass_fields__", {})
+    return RHEOLOGIES.build(model, **({"kappa": kappa} if takes_kappa else {}))

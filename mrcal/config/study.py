@@ -41,8 +41,9 @@ class Param:
         Where the default comes from: the paper, our assumption, or a numerical setting.
     check : {None, "positive", "nonnegative"}
         Sign constraint applied to a number and to every element of a list.
-    choices : tuple of str, optional
-        Allowed values of a text parameter.
+    choices : tuple of str or dynamics.registry.Registry, optional
+        Allowed values of a text parameter; a registry is read when a value is checked, so a
+        choice registered after import (a plug-in) is allowed.
     empty : bool
         A list parameter that may be empty (e.g. an optional table; its default is then []).
     maximum : float, optional
@@ -55,7 +56,7 @@ class Param:
     doc: str
     source: str = "assumed"
     check: str | None = None
-    choices: tuple | None = None
+    choices: tuple | object | None = None
     empty: bool = False
     maximum: float | None = None
 
@@ -156,7 +157,8 @@ def _to_si(where, value, param, token):
         if not isinstance(value, str):
             raise ConfigError(f"{where}: expected text, got {value!r}")
         if param.choices and value not in param.choices:
-            raise ConfigError(f"{where}: must be one of {', '.join(param.choices)}, got {value!r}")
+            raise ConfigError(f"{where}: must be one of {', '.join(param.choices)}, got "
+                              f"{value!r}{_why_missing(param.choices, value)}")
         return value
     if kind is int:
         if not (isinstance(value, int) and not isinstance(value, bool)):
@@ -431,6 +433,13 @@ def _warn_other_unit(given, section, name, key, origin):
             "%s.%s given twice in different units: %s.%s in %s, then %s.%s in %s; the "
             "last one is used", section, name, section, earlier[0], earlier[1], section, key,
             origin)
+
+
+def _why_missing(choices, value):
+    """The reason a plug-in choice is absent (it failed to load), if ``choices`` is a
+    registry that knows one (dynamics.registry.Registry.why_missing), else ""."""
+    why = getattr(choices, "why_missing", None)
+    return why(value) if why else ""
 
 
 def _plain(value):

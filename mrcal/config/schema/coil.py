@@ -14,6 +14,7 @@ import numpy as np
 
 from dynamics.coil import (Coil, CoilDrive, ConstantInductance, CopperWire, FluidLag,
                            PIAmplifier, TabulatedFluxLinkage)
+from dynamics.registry import Registry
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
 
@@ -64,9 +65,10 @@ def _calibration_flux(study, law):
 
 
 # coil.inductance_model -> builder(study, law) of Psi(I): a new source of the flux linkage is
-# one entry here
-FLUX_MODELS = {"law": _law_flux, "given": _given_flux, "table": _table_flux,
-               "calibration": _calibration_flux}
+# FLUX_MODELS.register(name, builder) or an entry point of mrcal.flux_models
+FLUX_MODELS = Registry("coil.inductance_model", "mrcal.flux_models",
+                       {"law": _law_flux, "given": _given_flux, "table": _table_flux,
+                        "calibration": _calibration_flux})
 
 
 def mean_turn_length(geometry):
@@ -88,8 +90,9 @@ def _given_resistance(study):
     return study.si("coil")["resistance"]
 
 
-# coil.resistance_model -> builder(study) of R, ohm
-RESISTANCE_MODELS = {"wire": _wire_resistance, "given": _given_resistance}
+# coil.resistance_model -> builder(study) of R, ohm (or an entry point of mrcal.resistance_models)
+RESISTANCE_MODELS = Registry("coil.resistance_model", "mrcal.resistance_models",
+                             {"wire": _wire_resistance, "given": _given_resistance})
 
 
 def build_coil(study, law):
@@ -122,8 +125,9 @@ def _rl(study, law):
     return CoilDrive(coil, build_amplifier(study, coil), FluidLag(lag) if lag > 0 else None)
 
 
-# current.dynamics -> builder(study, law) of the coil drive (None: the ideal current)
-DRIVES = {"ideal": _ideal, "rl": _rl}
+# current.dynamics -> builder(study, law) of the coil drive (None: the ideal current), or an
+# entry point of mrcal.current_drives
+DRIVES = Registry("current.dynamics", "mrcal.current_drives", {"ideal": _ideal, "rl": _rl})
 
 
 def build_drive(study, law):
@@ -141,7 +145,7 @@ SECTIONS = {
             "flux_table) or 'calibration' (the FEM flux linkage of the calibration, its "
             "coil_flux: axisymmetric when fem.formulation = 'axisymmetric', else the planar "
             "value times half the mean turn length, stated as such)", source="choice",
-            choices=tuple(FLUX_MODELS)),
+            choices=FLUX_MODELS),
         "inductance": Param(1500.0, "mH", "inductance of the whole coil (inductance_model = "
                             "'given'); the paper's law gives about 1.6 H at the 1 mm film",
                             check="positive"),
@@ -155,7 +159,7 @@ SECTIONS = {
                                   "geometry.wire_diameter, geometry.turns turns of the mean "
                                   "turn of [geometry] at coil.temperature) or 'given' "
                                   "(coil.resistance)", source="choice",
-                                  choices=tuple(RESISTANCE_MODELS)),
+                                  choices=RESISTANCE_MODELS),
         "resistance": Param(4.0, "ohm", "coil resistance (resistance_model = 'given')",
                             check="positive"),
         "temperature": Param(20.0, "degC", "winding temperature of the copper resistivity "

@@ -17,10 +17,13 @@ from dynamics.film.law import PAPER_X1, PAPER_X2_PRINTED, PaperLaw
 from dynamics.film.rheology import RHEOLOGIES
 from dynamics.film.yield_stress import BUILT_IN as BUILT_IN_FLUIDS
 from dynamics.film.yield_stress import QuadraticYieldStress, TabulatedYieldStress
+from dynamics.protocols import SpeedProfile, YieldStressLaw
+from dynamics.registry import Registry
 from dynamics.rotor.integrate import IntegratorSettings
 from dynamics.rotor.profiles import (ConstantCurrent, ConstantSpeed, CurrentVsSpeed,
                                      CurrentVsTime, SineRamp, SpeedTable)
 from dynamics.rotor.rigid import RigidRotor
+from mrcal.config.schema.coil import DRIVES
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
 from mrcal.config.units import from_si
@@ -69,15 +72,18 @@ def _sine_ramp(study, s, time_scale):
                        ramp_duration=s["ramp_duration"] * time_scale)
 
 
-# speed.profile -> builder(study, [speed] in SI, time scale): a new profile is its class in
-# dynamics.rotor.profiles and one entry here
-SPEED_PROFILES = {"ramp": _sine_ramp, "constant": _constant_speed, "table": _speed_table}
+# speed.profile -> builder(study, [speed] in SI, time scale) of a SpeedProfile: a new profile is
+# a class with the SpeedProfile members and SPEED_PROFILES.register(name, builder) (or an entry
+# point of the group mrcal.speed_profiles): docs/extending.md
+SPEED_PROFILES = Registry("speed.profile", "mrcal.speed_profiles",
+                          {"ramp": _sine_ramp, "constant": _constant_speed, "table": _speed_table},
+                          contract=SpeedProfile)
 
 
 def build_speed(study, time_scale=1.0):
     """The speed profile of [speed] and its end time (s); times multiplied by ``time_scale``."""
     s = study.si("speed")
-    return SPEED_PROFILES[s["profile"]](study, s, time_scale), s["end_time"] * time_scale
+    return SPEED_PROFILES.build(s["profile"], study, s, time_scale), s["end_time"] * time_scale
 
 
 def build_currents(study, time_scale=1.0):
@@ -142,16 +148,18 @@ def _named_fluid(name):
     return lambda study, fluid: BUILT_IN_FLUIDS[name][0]()
 
 
-# fluid.yield_stress -> builder(study, [fluid] in SI) of the yield-stress law tau_y(B): a new law
-# is its class in dynamics.film.yield_stress and one entry here
-YIELD_STRESS_LAWS = {"quadratic": _quadratic_yield, "table": _table_yield,
-                     **{name: _named_fluid(name) for name in BUILT_IN_FLUIDS}}
+# fluid.yield_stress -> builder(study, [fluid] in SI) of a YieldStressLaw tau_y(B): a new law is
+# YIELD_STRESS_LAWS.register(name, builder) or an entry point of mrcal.yield_stress_laws
+YIELD_STRESS_LAWS = Registry("fluid.yield_stress", "mrcal.yield_stress_laws",
+                             {"quadratic": _quadratic_yield, "table": _table_yield,
+                              **{name: _named_fluid(name) for name in BUILT_IN_FLUIDS}},
+                             contract=YieldStressLaw)
 
 
 def build_yield_stress(study):
     """The yield-stress law of [fluid] (tau_y = k_tau B^2 by default)."""
     fluid = study.si("fluid")
-    return YIELD_STRESS_LAWS[fluid["yield_stress"]](study, fluid)
+    return YIELD_STRESS_LAWS.build(fluid["yield_stress"], study, fluid)
 
 
 def fluid_viscosity(study):
@@ -172,10 +180,20 @@ def effective_study(study):
     return study.with_values({study.key("fluid", "viscosity"): used})
 
 
+def build_rheology(study):
+    """The rheology of damper.model: a dataclass builder (the built-ins, a plug-in's class)
+    gets its fields named like [damper] keys (kappa) from the configuration; any other
+    callable is called without arguments."""
+    name = study.si("damper")["model"]
+    builder = RHEOLOGIES[name]
+    return RHEOLOGIES.checked(name, study.build("damper", builder)
+                              if dataclasses.is_dataclass(builder) else builder())
+
+
 def build_damper(study, law):
     """The short MR damper of [damper] and [fluid] with the induction law ``law``."""
     fluid = study.si("fluid")
-    fluid_model = study.build("damper", RHEOLOGIES[study.si("damper")["model"]])
+    fluid_model = build_rheology(study)
     return study.build("damper", ShortMRDamper, viscosity=fluid_viscosity(study),
                        k_tau=fluid["k_tau"], law=law, rheology=fluid_model,
                        yield_stress=build_yield_stress(study))
@@ -219,7 +237,7 @@ SECTIONS = {
                        "Bingham: the unyielded core flows with viscosity kappa * eta, an ODE "
                        "the integrator can follow through stick) or 'bingham' (the paper's, "
                        "integrated exactly through stick and slip: docs/theory.md §8)",
-                       source="choice", choices=tuple(RHEOLOGIES)),
+                       source="choice", choices=RHEOLOGIES),
         "kappa": Param(example.KAPPA.value, None, example.KAPPA.reason, source="choice",
                        check="positive", maximum=1e9),  # beyond, the core is rigid anyway
         "X1": Param(PAPER_X1, "A_per_T", "induction law B = I / (X1 + X2 h): steel-path constant "
@@ -239,7 +257,7 @@ SECTIONS = {
                               + ", ".join(f"'{n}'" for n in BUILT_IN_FLUIDS)
                               + " (its published curve and, unless fluid.viscosity is set, "
                               "its viscosity; dynamics/film/yield_stress.py names the source)",
-                              source="choice", choices=tuple(YIELD_STRESS_LAWS)),
+                              source="choice", choices=YIELD_STRESS_LAWS),
         "yield_table_B": Param([0.0, 0.5, 1.0, 1.5], "T", "inductions of a yield-stress "
                                "table (yield_stress = 'table'), from 0", source="choice",
                                check="nonnegative"),
@@ -265,7 +283,7 @@ SECTIONS = {
         "profile": Param("ramp", None, "speed profile: 'ramp' (the paper's: omega_start, a sine "
                          "ramp to omega_end, then constant), 'constant' (omega_start) or 'table' "
                          "(table_times / table_speeds, linear between rows)", source="choice",
-                         choices=tuple(SPEED_PROFILES)),
+                         choices=SPEED_PROFILES),
         "omega_start": _from(_S, "omega_start", "rad_per_s", "nonnegative"),
         "omega_end": _from(_S, "omega_end", "rad_per_s", "nonnegative"),
         "ramp_start": _from(_S, "ramp_start", "s", "nonnegative"),
@@ -298,7 +316,7 @@ SECTIONS = {
                           "'ideal' (at once, the paper's) or 'rl' (the coil's R-L circuit on a "
                           "PI amplifier with a voltage limit, [coil] and [amplifier], and the "
                           "fluid's lag fluid.response_time: docs/theory.md §13)",
-                          source="choice", choices=("ideal", "rl")),
+                          source="choice", choices=DRIVES),
     },
     "integrator": {
         "method": Param("LSODA", None, "scipy integrator: LSODA (switches between Adams and "

@@ -16,6 +16,7 @@ reconstruction was chosen as follows (see docs/theory.md §6):
 import logging
 
 from geometry.section import DEFAULT_SECTION
+from dynamics.registry import Registry
 from mrcal.config.study import Param
 from mrcal.errors import ConfigError
 
@@ -79,11 +80,34 @@ _GEOMETRY = {
         "(tests/test_fem.py)", source="choice", check="positive"),
 }
 
-# Built-in names of fem.BH_CURVES offered per material (fem is not imported by the schema: it
-# loads scikit-fem; tests/test_nonlinear_calibration.py checks these names exist there).
-STEEL_CURVES = ("paper_steel_saturating", "aisi_1010")
+
+
+def _built_in_curve(name):
+    """The builder of fem.BH_CURVES[name] (fem is imported only then: it loads scikit-fem)."""
+    def curve():
+        from fem import BH_CURVES
+        return BH_CURVES[name]
+    curve.__qualname__ = f"BH_CURVES[{name!r}]"
+    return curve
+
+
+def _configured_table():
+    """'table': the curve of the configuration's table keys, built by :func:`bh_curve_of`."""
+    raise RuntimeError("the 'table' curve is built by bh_curve_of from its table keys")
+
+
+# materials.steel_curve / fluid_curve -> builder() of a fem.BHCurve: built-in names of
+# fem.BH_CURVES (tests/test_nonlinear_calibration.py checks they exist there), 'table', and what
+# STEEL_CURVES.register(name, builder) or the entry points mrcal.steel_curves / mrcal.fluid_curves
+# add (docs/extending.md)
+STEEL_CURVES = Registry("materials.steel_curve", "mrcal.steel_curves",
+                        {**{n: _built_in_curve(n) for n in ("paper_steel_saturating",
+                                                           "aisi_1010")},
+                         "table": _configured_table})
 MAX_MU_R = 1e6  # a sanity bound: mu-metal, the most permeable alloy, reaches a few 10^5
-FLUID_CURVES = ("lord_mrf_132dg",)
+FLUID_CURVES = Registry("materials.fluid_curve", "mrcal.fluid_curves",
+                        {"lord_mrf_132dg": _built_in_curve("lord_mrf_132dg"),
+                         "table": _configured_table})
 
 _MATERIALS = {
     "mu_r_steel": Param(2000.0, None, "relative permeability of the steel parts (rings, casings, "
@@ -107,11 +131,11 @@ _MATERIALS = {
         "mu_r = 2000 saturating at Js = 2.15 T (iron) by the Langevin law, flat at low field, so "
         "that at low field the nonlinear model "
         "is the paper's and the difference is saturation alone (aisi_1010 is measured data with "
-        "mu_r 668)", choices=STEEL_CURVES + ("table",)),
+        "mu_r 668)", choices=STEEL_CURVES),
     "fluid_curve": Param(
         "lord_mrf_132dg", None, "B-H curve of the MR fluid in the nonlinear model: a built-in "
         "of fem.BH_CURVES (LORD MRF-132DG, Carlson's law, mu_r_initial 6.8), or 'table' for "
-        "fluid_table_H/B", choices=FLUID_CURVES + ("table",)),
+        "fluid_table_H/B", choices=FLUID_CURVES),
     "steel_table_H": Param([], "A_per_m", "H of the steel's B-H table (used when steel_curve = "
                            "'table'; initial magnetisation curve from H = 0 or its first point "
                            "above it, strictly increasing)", empty=True),
@@ -192,7 +216,7 @@ def bh_curve_of(study, material):
     A table given in the configuration is validated by fem.BHCurve; its error (naming the point)
     becomes a ConfigError naming both keys of the table.
     """
-    from fem import BH_CURVES, BHCurve, BHCurveError
+    from fem import BHCurve, BHCurveError
     values = study.si("materials")
     choice = values[f"{material}_curve"]
     table = values[f"{material}_table_H"], values[f"{material}_table_B"]
@@ -202,7 +226,7 @@ def bh_curve_of(study, material):
             raise ConfigError(f"{' and '.join(keys)}: a table is given but "
                               f"{study.key('materials', material + '_curve')} = {choice!r}; "
                               "set it to \"table\" to use the table")
-        return BH_CURVES[choice]
+        return (STEEL_CURVES if material == "steel" else FLUID_CURVES).build(choice)
     if len(table[0]) != len(table[1]):
         raise ConfigError(f"{keys[0]} and {keys[1]}: {len(table[0])} H values but "
                           f"{len(table[1])} B values")
