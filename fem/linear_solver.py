@@ -11,15 +11,29 @@ than NGSolve's sparse Cholesky on the same mesh (benchmarks/peers_ngsolve.py); s
 CHOLMOD has no wheel (it needs SuiteSparse from the system), and the CHOLMOD inside cvxopt's
 wheels was measured only about 1.3x faster at 800k unknowns, too little for a second solver path.
 
-A solver factory is any callable ``(matrix, ordered) -> (b -> x)``.
+A solver factory is any callable ``(matrix, ordered) -> (b -> x)``: the :class:`SolverFactory`
+Protocol; pass one as ``solver=`` to fem.MagnetostaticProblem or the sweep
+(mrcal.calibration.sweep), docs/extending.md.
 """
 
+from collections.abc import Callable
+from typing import Protocol, runtime_checkable
+
+import numpy as np
 from scipy.sparse.linalg import splu, spsolve
 
 _SPD = {"options": {"SymmetricMode": True}, "diag_pivot_thresh": 0.0}
 
 
-def factorized_solve(matrix, ordered=False):
+@runtime_checkable
+class SolverFactory(Protocol):
+    """Factorises an SPD matrix once and returns its solve: ``factory(matrix, ordered)(b) -> x``."""
+
+    def __call__(self, matrix, ordered: bool = False) -> Callable[[np.ndarray], np.ndarray]:
+        """A function b -> x solving ``matrix x = b`` (``matrix``: scipy.sparse, (n, n))."""
+
+
+def factorized_solve(matrix, ordered: bool = False) -> Callable[[np.ndarray], np.ndarray]:
     """Factorise once; return a function b -> x solving matrix x = b.
 
     Parameters
@@ -34,7 +48,7 @@ def factorized_solve(matrix, ordered=False):
     return splu(matrix.tocsc(), permc_spec=spec, **_SPD).solve
 
 
-def default_spsolve(matrix, ordered=False):
+def default_spsolve(matrix, ordered: bool = False) -> Callable[[np.ndarray], np.ndarray]:
     """scipy's default spsolve as a solver factory (the benchmark baseline; ``ordered`` ignored)."""
     csr = matrix.tocsr()
     return lambda b: spsolve(csr, b)

@@ -19,11 +19,19 @@ Parameter studies and the optimised schedule run on an executor (a process pool 
 
     spec = mrcal.parse_study_file("study.toml")
     result = mrcal.run_study(spec, "out/study", mrcal.LocalExecutor(4))  # .rows, .page
+
+A user's own speed profile, rheology, yield-stress law, B-H curve, coil model or executor
+becomes a configuration choice through :mod:`mrcal.plugins` (``mrcal.plugins.speed_profiles
+.register(name, builder)``, or an entry point of an installed package): docs/extending.md.
 """
+
+from __future__ import annotations
 
 import functools
 import inspect
 import os
+from collections.abc import Callable
+from typing import Any
 
 from mrcal.config import Study
 from mrcal.errors import ArgumentError, ConfigError, short_repr
@@ -36,8 +44,10 @@ from mrcal.stages.compare import Comparison
 from mrcal.stages.mesh import MeshOptions, MeshResult
 from mrcal.stages.run import RunOptions
 from mrcal.stages.simulate import RunStopped, RunUpCase, RunUps, SimulateOptions
+from mrcal import plugins
 from mrcal import studies as _studies
 from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResult, StudySpec)
+from mrcal.studies.executors import Executor
 from mrcal.studies import optimize as _optimize
 from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeOptions,
                                     ScheduleObjective, default_space)
@@ -48,7 +58,11 @@ from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeO
 # validation as the command line (Study.with_values, mrcal.config.schema.validate).
 
 
-def _kind(*kinds, hint=""):
+Check = Callable[[str, Any], Any]
+"""An argument check: ``check(argument name, value) -> value`` or ArgumentError."""
+
+
+def _kind(*kinds: type, hint: str = "") -> Check:
     """A check that the argument is an instance of one of ``kinds``."""
     names = " or ".join("None" if k is type(None) else k.__name__ for k in kinds)
 
@@ -61,10 +75,19 @@ def _kind(*kinds, hint=""):
 
 
 _STUDY = _kind(Study, hint=" (e.g. mrcal.Study.default() or mrcal.Study.from_toml(path))")
-_EXECUTOR = _kind(LocalExecutor, DaskExecutor)
 
 
-def _folder(name, value):
+def _executor(name: str, value: Any) -> Executor:
+    """An executor: mrcal.LocalExecutor, mrcal.DaskExecutor or any object of the Executor
+    contract (a context manager with ``completed`` and ``map``)."""
+    return _kind(Executor, hint=" (mrcal.LocalExecutor, mrcal.DaskExecutor or an object with "
+                 "__enter__, __exit__, completed and map)")(name, value)
+
+
+_EXECUTOR = _executor
+
+
+def _folder(name: str, value: Any) -> str | os.PathLike:
     """A folder argument: a non-empty str or path-like."""
     if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
         raise ArgumentError(f"{name}: expected the path of a folder (str or pathlib.Path), "
@@ -72,7 +95,7 @@ def _folder(name, value):
     return value
 
 
-def _law(name, value):
+def _law(name: str, value: Any):
     """An induction law, or a Calibration (its ``.law``), or None."""
     from dynamics import InductionLaw
 
@@ -82,7 +105,7 @@ def _law(name, value):
                                                                                       value)
 
 
-def _calibration(name, value):
+def _calibration(name: str, value: Any) -> Calibration | dict | str | os.PathLike:
     """A Calibration, a calibration record (checked as a calibration.json is) or its path."""
     from mrcal.calibration.record import check_record
 
@@ -93,13 +116,13 @@ def _calibration(name, value):
     return value
 
 
-def _mesh_options(name, value):
+def _mesh_options(name: str, value: Any) -> MeshOptions:
     _kind(MeshOptions)(name, value)
     _kind(int, float, hint=" (m)")(f"{name}.eccentricity", value.eccentricity)
     return value
 
 
-def _objective(name, value):
+def _objective(name: str, value: Any) -> Callable[..., float]:
     """An objective of :func:`optimize`: a callable with ``names`` and ``bounds``."""
     if not callable(value) or not all(hasattr(value, a) for a in ("names", "bounds")):
         raise ArgumentError(f"{name}: expected a callable with names and bounds (e.g. "
@@ -107,7 +130,7 @@ def _objective(name, value):
     return value
 
 
-def _checked(function, **checks):
+def _checked(function: Callable[..., Any], **checks: Check) -> Callable[..., Any]:
     """``function`` with its arguments checked by ``checks`` (argument name -> check)."""
     signature = inspect.signature(function)
 
@@ -147,4 +170,5 @@ __all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult",
            "RunUpCase", "RunUps", "ScheduleObjective", "SimulateOptions", "Study",
            "StudyOptions", "StudyResult", "StudySpec", "calibrate", "campbell", "compare",
            "default_space", "mesh", "optimize", "parse_study_file", "run", "run_study",
-           "simulate", "BearingMap", "bearing_coefficients", "ross_bearing"]
+           "simulate", "BearingMap", "bearing_coefficients", "ross_bearing", "Executor",
+           "plugins"]

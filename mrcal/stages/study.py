@@ -22,7 +22,9 @@ HELP = COMMANDS["study"].help
 def add_executor_arguments(parser):
     """--executor, --workers, --scheduler (shared with ``mrcal optimize``)."""
     group = parser.add_argument_group("where the points run")
-    group.add_argument("--executor", choices=("local", "dask"), default="local",
+    from mrcal.studies.executors import EXECUTORS
+
+    group.add_argument("--executor", choices=EXECUTORS, default="local",
                        help="local: a process pool on this machine (default); dask: a "
                             "dask.distributed cluster (needs pip install 'mrcal-sfd[dask]')")
     group.add_argument("--workers", metavar="N", type=int,

@@ -9,6 +9,10 @@ written once:
 
 Scheduling, transport and fault handling are the engines' own: mrcal only submits. ``fn`` must
 be a module-level function (pickled to the workers) that catches its own computation errors.
+
+The contract is :class:`Executor` (a Protocol); :data:`EXECUTORS` maps the names of
+``--executor`` to builders ``(workers, scheduler) -> Executor``, extended by
+``EXECUTORS.register(name, builder)`` or the entry-point group ``mrcal.executors``.
 """
 
 import concurrent.futures
@@ -19,12 +23,38 @@ import numbers
 import os
 import re
 import socket
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import Any, Protocol, runtime_checkable
+
+from dynamics.registry import Registry
 
 from mrcal.errors import ConfigError
 from mrcal.io import interrupts
 from mrcal.io.logfilter import warn_once
 
 DASK_MISSING = "--executor dask needs the optional extra: pip install 'mrcal-sfd[dask]'"
+
+
+@runtime_checkable
+class Executor(Protocol):
+    """Where a study's points or an optimiser's generations run (a context manager).
+
+    Optional: ``check_folder(folder)``, called once connected, before the first file is written
+    (a Dask cluster checks that its workers see the output folder).
+    """
+
+    def __enter__(self) -> "Executor":
+        """Start (or connect to) the workers."""
+
+    def __exit__(self, kind: Any, error: Any, trace: Any) -> Any:
+        """Stop them (cancelling what is queued when ``error`` is set)."""
+
+    def completed(self, fn: Callable[[Any], Any],
+                  items: Sequence[Any]) -> Iterator[tuple[int, Any]]:
+        """``(index, fn(items[index]))`` as each finishes, in any order."""
+
+    def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> list:
+        """``[fn(x) for x in items]`` in order (scipy's ``workers=`` form)."""
 
 
 def positive_integer(value, name, low=1):
@@ -244,18 +274,30 @@ def probe_scheduler(text):
     return address
 
 
+def _local(workers, scheduler):
+    if scheduler is not None:
+        raise ConfigError("--scheduler: only with --executor dask")
+    return LocalExecutor(workers)
+
+
+def _dask(workers, scheduler):
+    try:
+        import dask.distributed  # noqa: F401  (fail before anything is written)
+    except ImportError:
+        raise ConfigError(DASK_MISSING) from None
+    return DaskExecutor(None if scheduler is None else probe_scheduler(scheduler), workers)
+
+
+EXECUTORS = Registry("--executor", "mrcal.executors", {"local": _local, "dask": _dask},
+                     contract=Executor)
+"""``--executor`` names -> builders ``(workers, scheduler) -> Executor`` (either may be None)."""
+
+
 def executor_from(kind, workers=None, scheduler=None):
     """The executor of the command-line options ``--executor``, ``--workers``, ``--scheduler``."""
     if workers is not None:
         positive_integer(workers, "--workers")
-    if kind == "local":
-        if scheduler is not None:
-            raise ConfigError("--scheduler: only with --executor dask")
-        return LocalExecutor(workers)
-    if kind == "dask":
-        try:
-            import dask.distributed  # noqa: F401  (fail before anything is written)
-        except ImportError:
-            raise ConfigError(DASK_MISSING) from None
-        return DaskExecutor(None if scheduler is None else probe_scheduler(scheduler), workers)
-    raise ConfigError(f"--executor: must be local or dask, got {kind!r}")
+    if kind not in EXECUTORS:
+        raise ConfigError(f"--executor: must be one of {', '.join(EXECUTORS)}, got {kind!r}"
+                          f"{EXECUTORS.why_missing(kind)}")
+    return EXECUTORS.build(kind, workers, scheduler)
