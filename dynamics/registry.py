@@ -184,8 +184,8 @@ class Registry:
             return product
         missing = missing_members(product, self.contract)
         if missing:
-            raise DynamicsError(self.key, f"{name!r} built a {type(product).__name__}, which "
-                                f"lacks {', '.join(missing)} of the {self.contract.__name__} "
+            raise DynamicsError(self.key, f"the builder of {name!r} returned an instance of "
+                                f"{type(product).__name__}, which lacks {', '.join(missing)} of the {self.contract.__name__} "
                                 f"contract ({', '.join(protocol_members(self.contract))})")
         return product
 

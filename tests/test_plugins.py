@@ -195,26 +195,30 @@ def test_simulate_runs_the_entry_point_plugins_from_a_configuration(cli_run, bui
     config = (folder / "config.toml").read_text()
     for value in PLUGGED.values():
         assert f'"{value}"' in config
-    # the broken entry point is one warning line naming it, not a traceback
     assert "Traceback" not in stderr
     assert _same_orbit(data, built_in_orbit)
 
 
-def test_a_broken_or_wrong_plugin_is_one_line_naming_it(site, tmp_path):
-    shown = _mrcal(site, "config", "show", cwd=tmp_path)
-    assert shown.returncode == 0                       # a broken plug-in stops nothing else
+def test_entry_point_plugins_validate_and_show_in_the_configuration(site, tmp_path):
+    # config show validates the whole study (it builds the cases: every contract is checked)
+    shown = _mrcal(site, "config", "show", *_sets(PLUGGED), cwd=tmp_path)
+    assert shown.returncode == 0, shown.stderr      # a broken plug-in stops nothing else
+    for key, value in PLUGGED.items():
+        assert f'{key.split(".")[1]} = "{value}"' in shown.stdout
+    # the broken entry point is one line naming it, not a traceback
+    assert "Traceback" not in shown.stderr
     (line,) = [x for x in shown.stderr.splitlines() if "broken" in x]
-    assert "broken = user_plugins_missing:anything" in line and "ModuleNotFoundError" in line
+    assert "plug-in broken = user_plugins_missing:anything (entry point group " \
+           "mrcal.speed_profiles) failed to load: ModuleNotFoundError" in line
+
+
+def test_choosing_a_broken_plugin_is_refused_with_its_reason(site, tmp_path):
     chosen = _mrcal(site, "config", "show", "--set", "speed.profile=broken", cwd=tmp_path)
-    assert chosen.returncode == 2 and "Traceback" not in chosen.stderr
-    assert chosen.stderr.splitlines()[-1].startswith("mrcal: error: speed.profile: must be one "
-                                                     "of ramp, constant, table, hold")
-    assert "failed to load" in chosen.stderr.splitlines()[-1]
-    # a builder whose product breaks the contract is refused at validation, naming what lacks
-    wrong = _mrcal(site, "config", "show", "--set", "speed.profile=no_profile", cwd=tmp_path)
-    assert wrong.returncode == 2 and "Traceback" not in wrong.stderr
-    assert "speed.profile: 'no_profile' built a object, which lacks omega_at, epsilon_at, " \
-           "angle_at, speed_range" in wrong.stderr.splitlines()[-1]
+    assert chosen.returncode == 2 and "Traceback" not in chosen.stderr and not chosen.stdout
+    last = chosen.stderr.splitlines()[-1]
+    assert last.startswith("mrcal: error: speed.profile: must be one of ramp, constant, "
+                           "table, hold, no_profile, got 'broken'; plug-in broken = ")
+    assert "failed to load: ModuleNotFoundError" in last
 
 
 # ------------------------------------------------------------------------------- register()
@@ -223,15 +227,16 @@ def _same_orbit(columns, reference):
     """The journal orbit of a plug-in run against the built-in one.
 
     The plug-ins evaluate the same closed forms on the same quadrature nodes as the compiled
-    kernel (the damper's generic path), so the forces agree to rounding; the integrator then
-    takes its steps with a different Jacobian (finite differences instead of the kernel's), so
-    the orbits agree to its tolerance, not to rounding: within 1e-3 of the orbit's own size
-    (rtol 1e-6 and atol 1e-9 m of the default integrator, with room for the step sequence).
+    kernel (the damper's generic path), so the forces agree to rounding and the integrator
+    takes the same steps: the orbits agree to rounding too (2e-13 of the orbit's size,
+    measured). 1e-8 of the size leaves room for rounding on other machines yet is 1000 times
+    below the integrator's rtol 1e-5, at which a different step sequence or a different law
+    would show (twice the yield stress moves the orbit by 70 % of its size).
     """
     size = max(np.max(np.abs(reference.column("journal_y_B2_m"))), 1e-9)
     for name in ("journal_y_B1_m", "journal_z_B1_m", "journal_y_B2_m", "journal_z_B2_m"):
         ours = np.interp(reference.column("time_s"), columns["time_s"], columns[name])
-        assert np.max(np.abs(ours - reference.column(name))) <= 1e-3 * size, name
+        assert np.max(np.abs(ours - reference.column(name))) <= 1e-8 * size, name
     return True
 
 
@@ -289,5 +294,8 @@ def test_entry_points_load_once_lazily_and_a_broken_one_is_reported(site, caplog
     assert len(caplog.records) == 1                           # loaded once
     product = registry.build("hold", None, {"omega_start": 5.0}, 1.0)
     assert product.speed_range(1.0) == (5.0, 5.0)
-    with pytest.raises(DynamicsError, match="lacks omega_at"):
+    # a builder whose product breaks the contract is refused, naming what it lacks
+    with pytest.raises(DynamicsError, match=r"the builder of 'no_profile' returned an instance "
+                       r"of object, which lacks omega_at, epsilon_at, angle_at, speed_range of "
+                       r"the SpeedProfile contract"):
         registry.build("no_profile", None, {}, 1.0)
