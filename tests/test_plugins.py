@@ -299,3 +299,36 @@ def test_entry_points_load_once_lazily_and_a_broken_one_is_reported(site, caplog
                        r"of object, which lacks omega_at, epsilon_at, angle_at, speed_range of "
                        r"the SpeedProfile contract"):
         registry.build("no_profile", None, {}, 1.0)
+
+
+# ------------------------------------------------------------------------------- the docs
+
+def _python_blocks(text):
+    blocks, inside = [], None
+    for line in text.splitlines():
+        if inside is None and line.strip() == "```python":
+            inside = []
+        elif inside is not None and line.strip() == "```":
+            blocks.append("\n".join(inside))
+            inside = None
+        elif inside is not None:
+            inside.append(line)
+    return blocks
+
+
+def test_the_worked_examples_of_docs_extending_run():
+    before = {group: registry.names() for group, registry in mrcal.plugins.REGISTRIES.items()}
+    blocks = _python_blocks((ROOT / "docs" / "extending.md").read_text())
+    assert len(blocks) >= 7            # one per route of the table's worked examples
+    namespace = {}
+    try:
+        for block in blocks:
+            exec(compile(block, "docs/extending.md", "exec"), namespace)
+        # what the examples claim: the choices validate and build; the plug-in law ran
+        assert namespace["runs"].summary["law"]["kind"] == "saturating"
+        study = namespace["study"]
+        assert study.si("materials")["steel_curve"] == "my_steel"
+    finally:
+        for group, registry in mrcal.plugins.REGISTRIES.items():
+            for name in set(registry.names()) - set(before[group]):
+                registry.unregister(name)
