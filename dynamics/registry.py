@@ -55,6 +55,7 @@ class Registry:
         self._loaded = False
         for name, builder in builtins.items():
             self._add(name, builder, replace=False)
+        self._builtin = tuple(self._builders)
 
     # -- extension
 
@@ -156,6 +157,10 @@ class Registry:
             raise DynamicsError(self.key, f"must be one of {', '.join(self._builders)}, got "
                                 f"{name!r}{self.why_missing(name)}")
         return self._builders[name]
+
+    def added(self) -> tuple[str, ...]:
+        """The choices that are not built in: registered or from entry points."""
+        return tuple(name for name in self.names() if name not in self._builtin)
 
     def keys(self) -> tuple[str, ...]:
         """The choices (as a dict's keys: the registry reads like the table it replaced)."""

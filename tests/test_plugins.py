@@ -205,6 +205,8 @@ def test_entry_point_plugins_validate_and_show_in_the_configuration(site, tmp_pa
     assert shown.returncode == 0, shown.stderr      # a broken plug-in stops nothing else
     for key, value in PLUGGED.items():
         assert f'{key.split(".")[1]} = "{value}"' in shown.stdout
+    # the choices the entry points add are listed with their key's comment
+    assert "(choice) (plug-ins: hold, no_profile)\nprofile = " in shown.stdout
     # the broken entry point is one line naming it, not a traceback
     assert "Traceback" not in shown.stderr
     (line,) = [x for x in shown.stderr.splitlines() if "broken" in x]

@@ -408,7 +408,8 @@ class Study:
                 key = param.key(name)
                 if annotate:
                     unit = f" [{units.symbol(param.unit)}]" if param.unit else ""
-                    lines.append(f"# {param.doc}{unit} ({param.source})")
+                    lines.append(f"# {param.doc}{unit} ({param.source})"
+                                 f"{_plug_in_note(param.choices)}")
                 lines.append(f"{key} = {_toml_value(entries[key])}")
             lines.append("")
         return "\n".join(lines)
@@ -433,6 +434,14 @@ def _warn_other_unit(given, section, name, key, origin):
             "%s.%s given twice in different units: %s.%s in %s, then %s.%s in %s; the "
             "last one is used", section, name, section, earlier[0], earlier[1], section, key,
             origin)
+
+
+def _plug_in_note(choices):
+    """`` (plug-ins: a, b)`` for the choices a registry holds beyond its built-in ones
+    (dynamics.registry.Registry.added), else "": without plug-ins the text is unchanged."""
+    added = getattr(choices, "added", None)
+    names = added() if added else ()
+    return f" (plug-ins: {', '.join(names)})" if names else ""
 
 
 def _why_missing(choices, value):
