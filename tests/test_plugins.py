@@ -334,3 +334,50 @@ def test_the_worked_examples_of_docs_extending_run():
         for group, registry in mrcal.plugins.REGISTRIES.items():
             for name in set(registry.names()) - set(before[group]):
                 registry.unregister(name)
+
+
+# ------------------------------------------------------------------------------- contracts
+
+def test_the_built_ins_satisfy_their_contracts_and_a_stranger_does_not():
+    from dynamics import (BilinearBingham, Bingham, ConstantCurrent, ConstantSpeed,
+                          CurrentVsSpeed, PaperLaw, SineRamp, SpeedTable)
+    from dynamics.film.yield_stress import QuadraticYieldStress, mrf_132dg
+    from dynamics.protocols import CompiledLaw, CurrentProfile, InductionModel
+    from fem.axisymmetric import Axisymmetric
+    from fem.formulation import Formulation, Planar
+    from fem.linear_solver import SolverFactory, default_spsolve, factorized_solve
+    from mrcal.studies.executors import DaskExecutor, Executor, LocalExecutor
+
+    cases = {SpeedProfile: (ConstantSpeed(1.0), SineRamp(1.0, 2.0, 0.0, 1.0),
+                            SpeedTable((0.0, 1.0), (1.0, 2.0))),
+             CurrentProfile: (ConstantCurrent(1.0), CurrentVsSpeed((0.0, 1.0), (1.0, 2.0))),
+             InductionModel: (PaperLaw.paper(),),
+             Rheology: (Bingham(), BilinearBingham()),
+             YieldStressLaw: (QuadraticYieldStress(150.0), mrf_132dg()),
+             CompiledLaw: (PaperLaw.paper(), QuadraticYieldStress(150.0), mrf_132dg()),
+             Formulation: (Planar(), Axisymmetric()),
+             SolverFactory: (factorized_solve, default_spsolve),
+             Executor: (LocalExecutor(1), DaskExecutor())}
+    for contract, objects in cases.items():
+        for obj in objects:
+            assert isinstance(obj, contract), (contract.__name__, obj)
+        assert not isinstance(object(), contract), contract.__name__
+
+
+def test_the_public_annotations_resolve():
+    import inspect
+    import typing
+
+    import dynamics
+
+    functions = [getattr(mrcal.api, name) for name in mrcal.api.__all__
+                 if inspect.isfunction(getattr(mrcal.api, name))]
+    for name in dynamics.__all__:
+        obj = getattr(dynamics, name)
+        members = vars(obj).values() if inspect.isclass(obj) else (obj,)
+        for member in members:
+            member = getattr(member, "fget", None) or getattr(member, "__func__", member)
+            if inspect.isfunction(member):
+                functions.append(member)
+    hinted = [f for f in functions if typing.get_type_hints(f)]  # raises on an unknown name
+    assert len(hinted) >= 45, [f.__qualname__ for f in functions if f not in hinted]

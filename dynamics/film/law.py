@@ -16,12 +16,15 @@ law when the file has a ``tabulated_law`` (mrcal writes one only for ``materials
 top-level X1, X2.
 """
 
+from __future__ import annotations
+
 import json
 import math
 import pathlib
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.errors import DynamicsError
 from dynamics.film.compiled_laws import LAW_PAPER, LAW_TABLE, CompiledForm
@@ -62,7 +65,7 @@ class InductionLaw:
         return super().__new__(cls)
 
     @classmethod
-    def from_json(cls, path):
+    def from_json(cls, path: str | pathlib.Path) -> "InductionLaw":
         """The law a calibration.json holds: its ``tabulated_law`` if present, else X1, X2.
 
         Raises
@@ -75,11 +78,11 @@ class InductionLaw:
             return TabulatedLaw.from_json(path)
         return PaperLaw.from_json(path)
 
-    def induction(self, h, current):
+    def induction(self, h: ArrayLike, current: ArrayLike) -> np.ndarray:
         """Alias of ``B(h, current)``: mean film induction, T."""
         return self.B(h, current)
 
-    def compiled(self):
+    def compiled(self) -> CompiledForm | None:
         """How the damper kernel evaluates this law (a
         :class:`~dynamics.film.compiled_laws.CompiledForm`), or None: a law without a compiled
         form runs on the damper's generic path. A subclass that changes ``B`` must return None
@@ -87,7 +90,7 @@ class InductionLaw:
         return None
 
     @staticmethod
-    def paper():
+    def paper() -> "PaperLaw":
         """The paper's fit as a PaperLaw: X1 = 0.3431 A/T, X2 = 668.1 A/(T m)."""
         return PaperLaw(X1=PAPER_X1, X2=PAPER_X2)
 
@@ -118,12 +121,12 @@ class PaperLaw(InductionLaw):
             raise DynamicsError("X2", f"must be non-negative (A/(T m)), got {self.X2}")
 
     @classmethod
-    def paper(cls):
+    def paper(cls) -> "PaperLaw":
         """The paper's fit, X2 read per millimetre: X1 = 0.3431 A/T, X2 = 668.1 A/(T m)."""
         return PaperLaw(X1=PAPER_X1, X2=PAPER_X2)
 
     @classmethod
-    def from_json(cls, path):
+    def from_json(cls, path: str | pathlib.Path) -> "PaperLaw":
         """Read the top-level "X1" (A/T) and "X2" (A/(T m)) of a calibration.json.
 
         Always the paper form (a tabulated law in the file is ignored; see
@@ -148,7 +151,7 @@ class PaperLaw(InductionLaw):
         except DynamicsError as error:
             raise DynamicsError("calibration", f"{path}: {error}") from None
 
-    def B(self, h, current):
+    def B(self, h: ArrayLike, current: ArrayLike) -> np.ndarray:
         """Mean induction in the film, T.
 
         Parameters
@@ -165,13 +168,13 @@ class PaperLaw(InductionLaw):
         """
         return np.asarray(current, dtype=float) / (self.X1 + self.X2 * np.asarray(h, dtype=float))
 
-    def compiled(self):
+    def compiled(self) -> CompiledForm | None:
         """The kernel's form (LAW_PAPER: X1, X2), or None for a subclass that changes ``B``."""
         if type(self).B is not PaperLaw.B:
             return None
         return CompiledForm(LAW_PAPER, np.array([self.X1, self.X2], dtype=float))
 
-    def summary(self):
+    def summary(self) -> dict:
         """JSON-ready description: the constants (SI, units in the keys); no ``kind`` key,
         so the summaries written before the tabulated law existed read the same."""
         return {"X1_A_per_T": self.X1, "X2_A_per_T_m": self.X2}
@@ -344,7 +347,7 @@ class TabulatedLaw(InductionLaw):
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(magnitude[:, None] > 0, magnitude[:, None] / b, 1.0 / self._db[0])
 
-    def B(self, h, current):
+    def B(self, h: ArrayLike, current: ArrayLike) -> np.ndarray:
         """Mean induction in the film, T.
 
         Parameters
@@ -372,7 +375,7 @@ class TabulatedLaw(InductionLaw):
         result = (current / reluctance).reshape(shape)
         return result[()] if result.ndim == 0 else result
 
-    def compiled(self):
+    def compiled(self) -> CompiledForm | None:
         """The kernel's form of this law (:mod:`dynamics.film.compiled_laws`, LAW_TABLE), or
         None for a subclass that changes ``B``."""
         if type(self).B is not TabulatedLaw.B:
@@ -384,7 +387,7 @@ class TabulatedLaw(InductionLaw):
 
     # -- records
 
-    def table(self):
+    def table(self) -> dict:
         """The table as calibration.json's ``tabulated_law`` (SI, units in the keys)."""
         return {"film_thickness_m": self.film_thickness.tolist(),
                 "current_A": self.current.tolist(),
@@ -398,7 +401,7 @@ class TabulatedLaw(InductionLaw):
                                  "(dynamics/film/law.py)"}
 
     @classmethod
-    def from_table(cls, table):
+    def from_table(cls, table: dict) -> "TabulatedLaw":
         """From a ``tabulated_law`` mapping (see table()); DynamicsError if incomplete."""
         keys = ("film_thickness_m", "current_A", "B_T", "B_per_A_at_zero_current_T_per_A")
         if not isinstance(table, dict) or any(k not in table for k in keys):
@@ -410,7 +413,7 @@ class TabulatedLaw(InductionLaw):
         return cls(*arrays)
 
     @classmethod
-    def from_json(cls, path):
+    def from_json(cls, path: str | pathlib.Path) -> "TabulatedLaw":
         """The ``tabulated_law`` of a calibration.json (DynamicsError "calibration" if none)."""
         data = _read_record(path)
         if "tabulated_law" not in data:
@@ -420,7 +423,7 @@ class TabulatedLaw(InductionLaw):
         except DynamicsError as error:
             raise DynamicsError("calibration", f"{path}: {error}") from None
 
-    def summary(self):
+    def summary(self) -> dict:
         """JSON-ready description: the kind, the ranges and the table itself."""
         return {"kind": "tabulated",
                 "film_thickness_range_m": [float(self.film_thickness[0]),

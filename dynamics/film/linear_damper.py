@@ -5,10 +5,13 @@ can swap one for the other; with it the equations of motion are linear and have 
 steady and free responses.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.errors import DynamicsError
 
@@ -34,12 +37,13 @@ class LinearDamper:
             if not (math.isfinite(value) and value >= 0):
                 raise DynamicsError(name, f"must be >= 0, got {value!r}")
 
-    def force(self, y, z, vy, vz, current=0.0):
+    def force(self, y: ArrayLike, z: ArrayLike, vy: ArrayLike, vz: ArrayLike,
+              current: ArrayLike = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Force on the journal (N) at displacement (y, z) (m) and velocity (vy, vz) (m/s)."""
         y, z, vy, vz = (np.asarray(a, dtype=float) for a in (y, z, vy, vz))
         return -self.damping * vy - self.stiffness * y, -self.damping * vz - self.stiffness * z
 
-    def compiled_support(self):
+    def compiled_support(self) -> tuple | None:
         """(kernel.LINEAR_DAMPER, (damping, stiffness), no rule) for the rotor kernel, or None
         for a subclass that changes ``force``."""
         from dynamics.film import kernel

@@ -27,9 +27,12 @@ through its own array methods (the damper's generic path, slower but the same qu
 entry-point group ``mrcal.rheologies``; the contract is :class:`dynamics.protocols.Rheology`.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.defaults import KAPPA
 from dynamics.errors import DynamicsError
@@ -42,12 +45,12 @@ DEFAULT_KAPPA = KAPPA.value
 (:data:`dynamics.defaults.KAPPA`)."""
 
 
-def plug_gradient(h, tau_y):
+def plug_gradient(h: ArrayLike, tau_y: ArrayLike) -> np.ndarray:
     """a = 2 tau_y / h, Pa/m: the gradient at which the wall stress reaches the yield stress."""
     return 2 * tau_y / h
 
 
-def newtonian_coefficient(h, eta, hdot):
+def newtonian_coefficient(h: ArrayLike, eta: float, hdot: ArrayLike) -> np.ndarray:
     """k = 12 eta |hdot| / h^3, Pa/m^2: the Newtonian gradient is k Z."""
     return (12 * eta) * np.abs(hdot) / (h * h * h)
 
@@ -58,11 +61,12 @@ class _BinghamFamily:
     integrated in closed form by :mod:`dynamics.film.bingham` (docs/theory.md §3, §4)."""
 
     @property
-    def nu(self):
+    def nu(self) -> float:
         """1 / kappa of the unyielded core (-); 0 for the rigid plug of the Bingham fluid."""
         raise NotImplementedError
 
-    def gradient(self, h, tau_y, eta, hdot, Z):
+    def gradient(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                 Z: ArrayLike) -> np.ndarray:
         """Pressure gradient p' at Z >= 0, Pa/m, of the sign of hdot.
 
         Parameters
@@ -86,7 +90,8 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return np.sign(hdot) * bingham.gradient(a, k * Z, self.nu)[0]
 
-    def centre_drop(self, h, tau_y, eta, hdot, Z):
+    def centre_drop(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                    Z: ArrayLike) -> np.ndarray:
         """int_0^Z |p'| dZ, Pa: the pressure difference between Z and the middle plane.
 
         Parameters as in ``gradient``; returns ndarray, Pa (>= 0).
@@ -94,7 +99,8 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return bingham.centre_drop(a, k, Z, self.nu)[0]
 
-    def film_load(self, h, tau_y, eta, hdot, half_length, drop_to_cavitation):
+    def film_load(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike, half_length: float,
+                  drop_to_cavitation: float) -> np.ndarray:
         """int_{-L/2}^{L/2} (p_d - p_A) dZ, Pa m, the cavitated zone held at p_cav.
 
         Parameters
@@ -114,7 +120,7 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return bingham.film_load(a, k, np.sign(hdot), half_length, drop_to_cavitation, self.nu)
 
-    def compiled(self):
+    def compiled(self) -> float | None:
         """nu (-) of the compiled closed forms, or None when a subclass changes a method that
         they replace (``nu``, ``gradient``, ``centre_drop``, ``film_load``, ``yield_margin``)."""
         owner = next((c for c in type(self).__mro__ if c in _BUILT_IN), None)
@@ -137,7 +143,7 @@ class Bingham(_BinghamFamily):
     integrator of :mod:`dynamics.rotor.stick` (docs/theory.md §8)."""
 
     @property
-    def nu(self):
+    def nu(self) -> float:
         """0: the unyielded core is rigid."""
         return 0.0
 
@@ -164,11 +170,12 @@ class BilinearBingham(_BinghamFamily):
             raise DynamicsError("kappa", f"must be a finite number > 1.0, got {value!r}")
 
     @property
-    def nu(self):
+    def nu(self) -> float:
         """1 / kappa (-)."""
         return 1.0 / self.kappa
 
-    def yield_margin(self, h, tau_y, eta, hdot, half_length):
+    def yield_margin(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                     half_length: float) -> np.ndarray:
         """nu a - k L/2, Pa/m: >= 0 where the film is unyielded up to its ends.
 
         Parameters as in ``film_load``; returns ndarray, Pa/m.
@@ -181,7 +188,7 @@ _BUILT_IN = (Bingham, BilinearBingham)
 _COMPILED_METHODS = ("nu", "gradient", "centre_drop", "film_load", "yield_margin")
 
 
-def compiled_nu(rheology):
+def compiled_nu(rheology: Rheology) -> float | None:
     """nu = 1 / kappa of a rheology the compiled damper kernel implements (its ``compiled()``),
     else None (no such method, or it returns None)."""
     compiled = getattr(rheology, "compiled", None)

@@ -10,9 +10,12 @@ may saturate (docs/theory.md §3.5, §8). A law with a ``compiled()`` method tha
 built-in laws do); any other runs on the damper's generic path.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.errors import DynamicsError
 from dynamics.film.compiled_laws import STRESS_QUADRATIC, STRESS_TABLE, CompiledForm
@@ -38,11 +41,11 @@ class QuadraticYieldStress:
                 or not np.isfinite(value) or value < 0:
             raise DynamicsError("k_tau", f"must be a finite number >= 0, got {value!r}")
 
-    def tau_y(self, B):
+    def tau_y(self, B: ArrayLike) -> np.ndarray:
         """Yield stress, Pa, for the induction ``B`` (T, array)."""
         return self.k_tau * B * B
 
-    def compiled(self):
+    def compiled(self) -> CompiledForm | None:
         """The kernel's form (STRESS_QUADRATIC: k_tau), None for a subclass that changes tau_y."""
         if type(self).tau_y is not QuadraticYieldStress.tau_y:
             return None
@@ -84,12 +87,12 @@ class TabulatedYieldStress:
         object.__setattr__(self, "inductions", tuple(float(x) for x in b))
         object.__setattr__(self, "stresses", tuple(float(x) for x in tau))
 
-    def tau_y(self, B):
+    def tau_y(self, B: ArrayLike) -> np.ndarray:
         """Yield stress, Pa, for the induction ``B`` (T, array): linear in the table, the last
         value beyond it."""
         return np.interp(np.abs(B), self.inductions, self.stresses)
 
-    def compiled(self):
+    def compiled(self) -> CompiledForm | None:
         """The kernel's form (STRESS_TABLE: n, the inductions, the stresses), None for a subclass
         that changes tau_y."""
         if type(self).tau_y is not TabulatedYieldStress.tau_y:
@@ -123,7 +126,7 @@ the slope between shear rates 500 and 800 1/s; unverified like the curve, see
 :func:`_mrf_132dg_kPa`)."""
 
 
-def mrf_132dg():
+def mrf_132dg() -> TabulatedYieldStress:
     """The built-in yield-stress table of LORD MRF-132DG (see :func:`_mrf_132dg_kPa`): 0 at 0 T
     (the fit's 0.14 kPa offset is its error at zero field, where the fluid has no yield stress),
     then the fit at every 0.1 T up to its saturation at 1.2 T, constant beyond."""

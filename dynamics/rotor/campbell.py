@@ -16,13 +16,16 @@ Two bounds are given for the MR-damped rotor:
   ``bearing_stiffness``. With perfectly rigid bearings a rigid rotor has no critical speed at all.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import linalg, optimize
 
 from dynamics.errors import DynamicsError
-from dynamics.rotor.rigid import gyroscopic_matrix, mass_matrix, stiffness_matrix
+from dynamics.rotor.rigid import RigidRotor, gyroscopic_matrix, mass_matrix, stiffness_matrix
 
 
 def state_matrix(rotor, omega):
@@ -106,7 +109,7 @@ def _crossings(rotor, speeds, branches, direction):
     return tuple(sorted(found))
 
 
-def campbell(rotor, speeds):
+def campbell(rotor: RigidRotor, speeds: ArrayLike) -> Campbell:
     """The Campbell diagram of ``rotor`` on its cage springs over ``speeds`` (rad/s, ascending).
 
     Critical speeds are searched within the grid; refine the grid if two crossings may lie
@@ -123,7 +126,8 @@ def campbell(rotor, speeds):
                     _crossings(rotor, speeds, backward, -1))
 
 
-def locked_campbell(rotor, bearing_stiffness, speeds=None, points=401):
+def locked_campbell(rotor: RigidRotor, bearing_stiffness: float, speeds: ArrayLike | None = None,
+                    points: int = 401) -> Campbell:
     """The Campbell diagram with the dampers locked: the rotor on its rolling bearings alone.
 
     Parameters

@@ -7,6 +7,8 @@ the :class:`RunUpResult` up to the last accepted step in ``partial``, and so doe
 LSODA) get the Jacobian of :func:`dynamics.rotor.runup.jacobian`, one vectorised right-hand side call.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 import os
@@ -19,7 +21,7 @@ from scipy import integrate as _scipy
 from dynamics import defaults
 from dynamics.errors import DynamicsError, FilmContactError
 from dynamics.rotor.rigid import journal_motion
-from dynamics.rotor.runup import check_film, damper_forces, jacobian, rhs
+from dynamics.rotor.runup import RunUp, check_film, damper_forces, jacobian, rhs
 
 OUTPUT_THREADS = min(2, os.cpu_count() or 1)  # threads of the outputs' damper calls
 
@@ -92,7 +94,7 @@ class IntegratorSettings:
             if not value > 0:
                 raise DynamicsError(name, f"must be positive, got {value!r}")
 
-    def tightened(self, factor=10.0):
+    def tightened(self, factor: float = 10.0) -> "IntegratorSettings":
         """The same settings with both tolerances divided by ``factor``."""
         return dataclasses.replace(self, rtol=self.rtol / factor, atol=self.atol / factor)
 
@@ -126,7 +128,7 @@ class RunUpResult:
     wall_time: float = 0.0
     complete: bool = True
 
-    def outputs(self, system):
+    def outputs(self, system: RunUp) -> dict[str, np.ndarray]:
         """The output columns of this run-up of ``system`` (:func:`outputs`)."""
         return outputs(system, self)
 
@@ -269,7 +271,8 @@ class Integration:
                            wall_time=self._wall, complete=complete)
 
 
-def integrate(system, t_end, settings=None, state0=None):
+def integrate(system: RunUp, t_end: float, settings: IntegratorSettings | None = None,
+              state0: np.ndarray | None = None) -> RunUpResult:
     """Integrate a run-up from t = 0 to ``t_end`` (s) and return the :class:`RunUpResult`.
 
     Raises
@@ -285,7 +288,7 @@ def integrate(system, t_end, settings=None, state0=None):
     return run.result()
 
 
-def outputs(system, result):
+def outputs(system: RunUp, result: RunUpResult) -> dict[str, np.ndarray]:
     """Output columns of a run-up, SI units in the names (for CSV files and figures).
 
     Returns

@@ -9,10 +9,13 @@ A current profile gives the coil current I(t, omega) [A].
 Every method accepts a scalar time or a numpy array of times (s) and returns the same shape.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.errors import DynamicsError
 
@@ -60,24 +63,24 @@ class ConstantSpeed:
         if not math.isfinite(self.omega):
             raise DynamicsError("omega", f"must be finite, got {self.omega!r}")
 
-    def omega_at(self, t):
+    def omega_at(self, t: ArrayLike) -> np.ndarray:
         """Angular speed at ``t`` (s), rad/s."""
         return np.full_like(np.asarray(t, dtype=float), self.omega)
 
-    def epsilon_at(self, t):
+    def epsilon_at(self, t: ArrayLike) -> np.ndarray:
         """Angular acceleration at ``t`` (s), rad/s^2."""
         return np.zeros_like(np.asarray(t, dtype=float))
 
-    def angle_at(self, t):
+    def angle_at(self, t: ArrayLike) -> np.ndarray:
         """Imbalance angle phi_T at ``t`` (s), rad."""
         return self.phi_T0 + self.omega * np.asarray(t, dtype=float)
 
     @property
-    def end_time(self):
+    def end_time(self) -> float:
         """Time after which the speed no longer changes, s."""
         return 0.0
 
-    def speed_range(self, t_end):
+    def speed_range(self, t_end: float) -> tuple[float, float]:
         """Speeds reached on [0, t_end]: (omega, omega).
 
         Parameters
@@ -135,19 +138,19 @@ class SineRamp:
         tau = (np.asarray(t, dtype=float) - self.ramp_start) / self.ramp_duration
         return np.clip(tau, 0.0, 1.0)
 
-    def omega_at(self, t):
+    def omega_at(self, t: ArrayLike) -> np.ndarray:
         """Angular speed at ``t`` (s), rad/s."""
         d = self.omega_end - self.omega_start
         return self.omega_start + 0.5 * d * (1.0 - np.cos(np.pi * self._tau(t)))
 
-    def epsilon_at(self, t):
+    def epsilon_at(self, t: ArrayLike) -> np.ndarray:
         """Angular acceleration at ``t`` (s), rad/s^2 (zero outside the ramp)."""
         d = self.omega_end - self.omega_start
         tau = self._tau(t)
         inside = (tau > 0.0) & (tau < 1.0)
         return np.where(inside, 0.5 * d * np.pi / self.ramp_duration * np.sin(np.pi * tau), 0.0)
 
-    def angle_at(self, t):
+    def angle_at(self, t: ArrayLike) -> np.ndarray:
         """Imbalance angle phi_T at ``t`` (s), rad: the exact integral of omega."""
         t = np.asarray(t, dtype=float)
         d = self.omega_end - self.omega_start
@@ -157,7 +160,7 @@ class SineRamp:
         after = np.maximum(t - self.ramp_start - self.ramp_duration, 0.0)
         return self.phi_T0 + self.omega_start * t + ramp + d * after
 
-    def state_at(self, t):
+    def state_at(self, t: float) -> tuple[float, float, float]:
         """(omega rad/s, epsilon rad/s^2, phi_T rad) at one time ``t`` (s), as floats: the
         same formulas as the array methods in scalar arithmetic, for the integrators, which ask
         for one time at every step (three numpy calls cost about 20 us, this 1 us)."""
@@ -171,11 +174,11 @@ class SineRamp:
         return omega, epsilon, self.phi_T0 + self.omega_start * t + ramp + d * after
 
     @property
-    def end_time(self):
+    def end_time(self) -> float:
         """Time at which the ramp ends, s."""
         return self.ramp_start + self.ramp_duration
 
-    def speed_range(self, t_end):
+    def speed_range(self, t_end: float) -> tuple[float, float]:
         """Speeds reached on [0, t_end]: omega is monotonic in t, so its ends bound it.
 
         Parameters
@@ -227,17 +230,17 @@ class SpeedTable:
             else np.asarray(self.omegas)
         return t, w
 
-    def omega_at(self, t):
+    def omega_at(self, t: ArrayLike) -> np.ndarray:
         """Angular speed at ``t`` (s), rad/s."""
         return np.interp(np.asarray(t, dtype=float), self.times, self.omegas)
 
-    def epsilon_at(self, t):
+    def epsilon_at(self, t: ArrayLike) -> np.ndarray:
         """Angular acceleration at ``t`` (s), rad/s^2: slope of the current segment."""
         tt, ww = np.asarray(self.times), np.asarray(self.omegas)
         slopes = np.concatenate(([0.0], np.diff(ww) / np.diff(tt), [0.0]))
         return slopes[np.searchsorted(tt, np.asarray(t, dtype=float), side="right")]
 
-    def angle_at(self, t):
+    def angle_at(self, t: ArrayLike) -> np.ndarray:
         """Imbalance angle phi_T at ``t`` (s), rad: exact integral of the piecewise-linear omega."""
         t = np.asarray(t, dtype=float)
         tt, ww = self._arrays()
@@ -249,11 +252,11 @@ class SpeedTable:
         return self.phi_T0 + cumulative[i] + 0.5 * (ww[i] + w_here) * dt
 
     @property
-    def end_time(self):
+    def end_time(self) -> float:
         """Time of the last row, s."""
         return self.times[-1]
 
-    def speed_range(self, t_end):
+    def speed_range(self, t_end: float) -> tuple[float, float]:
         """Speeds reached on [0, t_end]: omega is linear between rows, so its extremes lie at
         t = 0, t_end or a row inside the run.
 
@@ -286,7 +289,7 @@ class ConstantCurrent:
         if not (math.isfinite(self.current) and self.current >= 0):
             raise DynamicsError("current", f"must be finite and >= 0 A, got {self.current!r}")
 
-    def __call__(self, t, omega):
+    def __call__(self, t: ArrayLike, omega: ArrayLike) -> float | np.ndarray:
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
         if isinstance(omega, float):          # one time of an integrator: no array
             return float(self.current)
@@ -311,7 +314,7 @@ class CurrentVsSpeed:
         object.__setattr__(self, "speeds", tuple(w))
         object.__setattr__(self, "currents", tuple(i))
 
-    def __call__(self, t, omega):
+    def __call__(self, t: ArrayLike, omega: ArrayLike) -> float | np.ndarray:
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
         return np.interp(np.asarray(omega, dtype=float), self.speeds, self.currents)
 
@@ -330,7 +333,7 @@ class CurrentVsTime:
         object.__setattr__(self, "times", tuple(t))
         object.__setattr__(self, "currents", tuple(i))
 
-    def __call__(self, t, omega):
+    def __call__(self, t: ArrayLike, omega: ArrayLike) -> float | np.ndarray:
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
         return np.interp(np.asarray(t, dtype=float), self.times, self.currents) + 0.0 * np.asarray(
             omega, dtype=float)

@@ -22,10 +22,13 @@ In matrix form, with T_i = [[1, 0, 0, x_i], [0, 1, -x_i, 0]] mapping q to (y_i, 
 which is equations 15-18 term by term (the epsilon G q term is the epsilon J_A phi terms of 17-18).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.errors import DynamicsError
 
@@ -80,11 +83,11 @@ class RigidRotor:
         object.__setattr__(self, "cage_stiffness", stiffness)
 
     @property
-    def n_supports(self):
+    def n_supports(self) -> int:
         """Number of supports."""
         return len(self.support_positions)
 
-    def with_stiffness(self, stiffness):
+    def with_stiffness(self, stiffness: ArrayLike) -> "RigidRotor":
         """The same rotor on supports of another stiffness (N/m, scalar or one per support)."""
         values = np.broadcast_to(np.asarray(stiffness, dtype=float), (self.n_supports,))
         return dataclasses.replace(self, cage_stiffness=tuple(values))

@@ -60,7 +60,7 @@ class RunUp:
         object.__setattr__(self, "_last_profiles", [None, None])
 
     @property
-    def shared_damper(self):
+    def shared_damper(self) -> bool:
         """True when every support uses the same damper object (one vectorised call)."""
         return all(d is self.dampers[0] for d in self.dampers)
 
