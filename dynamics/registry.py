@@ -20,7 +20,9 @@ of its configuration in the same class) stay free of any plug-in framework.
 
 from __future__ import annotations
 
+import importlib
 import logging
+import sys
 from collections.abc import Callable, Iterator, Mapping
 from importlib.metadata import entry_points
 from typing import Any
@@ -45,11 +47,21 @@ class Registry:
     contract : type, optional
         The :class:`typing.Protocol` a builder's product must satisfy (checked by
         :meth:`checked`); None: not checked.
+
+    Notes
+    -----
+    A registry pickles by reference (its module and group), as a module-level function does:
+    a configuration sent to a worker process names its choices' registry there, which has the
+    built-ins and the entry points, but not what a script registered in the parent (a study's
+    workers are spawned: a plug-in they need is an entry point, or registered by a module they
+    import).
     """
 
     def __init__(self, key: str, group: str, builtins: Mapping[str, Callable[..., Any]],
                  contract: type | None = None) -> None:
         self.key, self.group, self.contract = key, group, contract
+        self._module = sys._getframe(1).f_globals.get("__name__")  # where it is defined
+        _DEFINED[self._module, group] = self
         self._builders: dict[str, Callable[..., Any]] = {}
         self._broken: dict[str, str] = {}
         self._loaded = False
@@ -196,6 +208,19 @@ class Registry:
 
     def __repr__(self) -> str:
         return f"Registry({self.key}: {', '.join(self.names())})"
+
+    def __reduce__(self):
+        return _defined, (self._module, self.group)
+
+
+_DEFINED: dict[tuple[str, str], Registry] = {}
+"""Every registry by (the module that defines it, its group): what unpickling looks up."""
+
+
+def _defined(module, group):
+    """The registry of ``group`` defined by ``module`` (imported if need be)."""
+    importlib.import_module(module)
+    return _DEFINED[module, group]
 
 
 def protocol_members(protocol: type) -> tuple[str, ...]:

@@ -381,3 +381,11 @@ def test_the_public_annotations_resolve():
                 functions.append(member)
     hinted = [f for f in functions if typing.get_type_hints(f)]  # raises on an unknown name
     assert len(hinted) >= 45, [f.__qualname__ for f in functions if f not in hinted]
+
+
+def test_a_registry_pickles_by_reference_as_a_study_sent_to_a_worker_does():
+    import pickle
+
+    study = pickle.loads(pickle.dumps(mrcal.Study.default()))
+    assert study.schema["speed"]["profile"].choices is mrcal.plugins.speed_profiles
+    assert pickle.loads(pickle.dumps(mrcal.plugins.rheologies)) is mrcal.plugins.rheologies
