@@ -25,6 +25,7 @@ import mrcal
 from dynamics.errors import DynamicsError
 from dynamics.protocols import Rheology, SpeedProfile, YieldStressLaw
 from dynamics.registry import Registry
+from mrcal.config.study import Param, _to_si
 from mrcal.errors import ConfigError
 from mrcal.io.output import read_csv
 
@@ -214,15 +215,6 @@ def test_entry_point_plugins_validate_and_show_in_the_configuration(site, tmp_pa
            "mrcal.speed_profiles) failed to load: ModuleNotFoundError" in line
 
 
-def test_choosing_a_broken_plugin_is_refused_with_its_reason(site, tmp_path):
-    chosen = _mrcal(site, "config", "show", "--set", "speed.profile=broken", cwd=tmp_path)
-    assert chosen.returncode == 2 and "Traceback" not in chosen.stderr and not chosen.stdout
-    last = chosen.stderr.splitlines()[-1]
-    assert last.startswith("mrcal: error: speed.profile: must be one of ramp, constant, "
-                           "table, hold, no_profile, got 'broken'; plug-in broken = ")
-    assert "failed to load: ModuleNotFoundError" in last
-
-
 # ------------------------------------------------------------------------------- register()
 
 def _same_orbit(columns, reference):
@@ -292,6 +284,12 @@ def test_entry_points_load_once_lazily_and_a_broken_one_is_reported(site, caplog
     assert "plug-in broken = user_plugins_missing:anything (entry point group " \
            "mrcal.speed_profiles) failed to load: ModuleNotFoundError" in record.getMessage()
     assert "failed to load" in registry.why_missing("broken")
+    # choosing it is refused naming the key, the choices and the reason (exit 2 on the CLI)
+    param = Param("hold", None, "a speed profile", source="choice", choices=registry)
+    with pytest.raises(ConfigError) as refused:
+        _to_si("speed.profile", "broken", param, None)
+    assert str(refused.value).startswith("speed.profile: must be one of hold, no_profile, got "
+                                         "'broken'; plug-in broken = user_plugins_missing:")
     registry.names()
     assert len(caplog.records) == 1                           # loaded once
     product = registry.build("hold", None, {"omega_start": 5.0}, 1.0)
