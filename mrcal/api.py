@@ -29,10 +29,12 @@ from __future__ import annotations
 
 import functools
 import inspect
+import operator
 import os
 from collections.abc import Callable
 from typing import Any
 
+from dynamics import InductionLaw
 from mrcal.config import Study
 from mrcal.errors import ArgumentError, ConfigError, short_repr
 from mrcal.stages import calibrate as _calibrate, campbell as _campbell, compare as _compare
@@ -50,7 +52,7 @@ from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResul
 from mrcal.studies.executors import Executor
 from mrcal.studies import optimize as _optimize
 from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeOptions,
-                                    ScheduleObjective, default_space)
+                                    ScheduleObjective, ScheduleSpace, default_space)
 
 # --------------------------------------------------------------------------- argument checks
 # Every public function checks its arguments at entry and raises ArgumentError (a ValueError
@@ -59,7 +61,16 @@ from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeO
 
 
 Check = Callable[[str, Any], Any]
-"""An argument check: ``check(argument name, value) -> value`` or ArgumentError."""
+"""An argument check: ``check(argument name, value) -> value`` or ArgumentError; its
+``annotation`` (what it accepts) becomes the argument's type hint in :func:`_checked`."""
+
+
+def _accepts(annotation: Any) -> Callable[[Check], Check]:
+    """Decorator: the check accepts values of ``annotation``."""
+    def mark(check):
+        check.annotation = annotation
+        return check
+    return mark
 
 
 def _kind(*kinds: type, hint: str = "") -> Check:
@@ -71,12 +82,14 @@ def _kind(*kinds: type, hint: str = "") -> Check:
             raise ArgumentError(f"{name}: expected {names}{hint}, got "
                                 f"{type(value).__name__} {short_repr(value)}")
         return value
+    check.annotation = functools.reduce(operator.or_, kinds)
     return check
 
 
 _STUDY = _kind(Study, hint=" (e.g. mrcal.Study.default() or mrcal.Study.from_toml(path))")
 
 
+@_accepts(Executor)
 def _executor(name: str, value: Any) -> Executor:
     """An executor: mrcal.LocalExecutor, mrcal.DaskExecutor or any object of the Executor
     contract (a context manager with ``completed`` and ``map``)."""
@@ -87,6 +100,7 @@ def _executor(name: str, value: Any) -> Executor:
 _EXECUTOR = _executor
 
 
+@_accepts(str | os.PathLike)
 def _folder(name: str, value: Any) -> str | os.PathLike:
     """A folder argument: a non-empty str or path-like."""
     if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
@@ -95,16 +109,16 @@ def _folder(name: str, value: Any) -> str | os.PathLike:
     return value
 
 
-def _law(name: str, value: Any):
+@_accepts(InductionLaw | Calibration | None)
+def _law(name: str, value: Any) -> InductionLaw | None:
     """An induction law, or a Calibration (its ``.law``), or None."""
-    from dynamics import InductionLaw
-
     if isinstance(value, Calibration):
         return value.law
     return _kind(InductionLaw, type(None), hint=" (e.g. mrcal.calibrate(study).law)")(name,
                                                                                       value)
 
 
+@_accepts(Calibration | dict | str | os.PathLike)
 def _calibration(name: str, value: Any) -> Calibration | dict | str | os.PathLike:
     """A Calibration, a calibration record (checked as a calibration.json is) or its path."""
     from mrcal.calibration.record import check_record
@@ -116,12 +130,14 @@ def _calibration(name: str, value: Any) -> Calibration | dict | str | os.PathLik
     return value
 
 
+@_accepts(MeshOptions)
 def _mesh_options(name: str, value: Any) -> MeshOptions:
     _kind(MeshOptions)(name, value)
     _kind(int, float, hint=" (m)")(f"{name}.eccentricity", value.eccentricity)
     return value
 
 
+@_accepts(Callable[..., float])
 def _objective(name: str, value: Any) -> Callable[..., float]:
     """An objective of :func:`optimize`: a callable with ``names`` and ``bounds``."""
     if not callable(value) or not all(hasattr(value, a) for a in ("names", "bounds")):
@@ -130,8 +146,10 @@ def _objective(name: str, value: Any) -> Callable[..., float]:
     return value
 
 
-def _checked(function: Callable[..., Any], **checks: Check) -> Callable[..., Any]:
-    """``function`` with its arguments checked by ``checks`` (argument name -> check)."""
+def _checked(function: Callable[..., Any], returns: Any, **checks: Check) -> Callable[..., Any]:
+    """``function`` with its arguments checked by ``checks`` (argument name -> check), typed:
+    each checked argument is annotated with what its check accepts, the result with
+    ``returns`` (the signature ``help()`` and an editor show, and ``typing.get_type_hints``)."""
     signature = inspect.signature(function)
 
     @functools.wraps(function)
@@ -145,24 +163,31 @@ def _checked(function: Callable[..., Any], **checks: Check) -> Callable[..., Any
             bound.arguments[name] = check(name, bound.arguments[name])
         return function(*bound.args, **bound.kwargs)
 
+    hints = {name: check.annotation for name, check in checks.items()}
+    wrapper.__signature__ = signature.replace(
+        parameters=[p.replace(annotation=hints.get(p.name, p.annotation))
+                    for p in signature.parameters.values()], return_annotation=returns)
+    wrapper.__annotations__ = {**function.__annotations__, **hints, "return": returns}
     return wrapper
 
 
-calibrate = _checked(_calibrate.calibrate, study=_STUDY, options=_kind(CalibrateOptions))
-campbell = _checked(_campbell.campbell, study=_STUDY)
-compare = _checked(_compare.compare, calibration=_calibration)
-mesh = _checked(_mesh.mesh, study=_STUDY, options=_mesh_options)
-simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
+calibrate = _checked(_calibrate.calibrate, Calibration, study=_STUDY,
+                     options=_kind(CalibrateOptions))
+campbell = _checked(_campbell.campbell, CampbellResult, study=_STUDY)
+compare = _checked(_compare.compare, Comparison, calibration=_calibration)
+mesh = _checked(_mesh.mesh, MeshResult, study=_STUDY, options=_mesh_options)
+simulate = _checked(_simulate.simulate, RunUps, study=_STUDY, law=_law,
                     options=_kind(SimulateOptions))
-run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
-parse_study_file = _checked(_studies.parse_study_file, path=_kind(str, os.PathLike))
-run_study = _checked(_studies.run_study, spec=_kind(StudySpec), out=_folder,
+run = _checked(_run.run, dict, study=_STUDY, out=_folder, options=_kind(RunOptions))
+parse_study_file = _checked(_studies.parse_study_file, StudySpec, path=_kind(str, os.PathLike))
+run_study = _checked(_studies.run_study, StudyResult, spec=_kind(StudySpec), out=_folder,
                      executor=_EXECUTOR, options=_kind(StudyOptions))
-default_space = _checked(default_space, study=_STUDY)
-bearing_coefficients = _checked(_bearing.bearing_coefficients, study=_STUDY, law=_law)
-ross_bearing = _checked(_bearing.ross_bearing, study=_STUDY, law=_law)
-optimize = _checked(_optimize.optimize, objective=_objective, executor=_EXECUTOR,
-                    options=_kind(OptimizeOptions))
+default_space = _checked(default_space, ScheduleSpace, study=_STUDY)
+bearing_coefficients = _checked(_bearing.bearing_coefficients, BearingMap, study=_STUDY,
+                                law=_law)
+ross_bearing = _checked(_bearing.ross_bearing, Any, study=_STUDY, law=_law)  # ross.BearingElement
+optimize = _checked(_optimize.optimize, OptimizationResult, objective=_objective,
+                    executor=_EXECUTOR, options=_kind(OptimizeOptions))
 
 __all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult", "Comparison",
            "ConfigError", "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions",

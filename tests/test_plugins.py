@@ -378,7 +378,16 @@ def test_the_public_annotations_resolve():
             if inspect.isfunction(member):
                 functions.append(member)
     hinted = [f for f in functions if typing.get_type_hints(f)]  # raises on an unknown name
-    assert len(hinted) >= 45, [f.__qualname__ for f in functions if f not in hinted]
+    assert len(hinted) >= 57, [f.__qualname__ for f in functions if f not in hinted]
+    # every API function states what it takes (from its argument checks) and returns
+    for name in mrcal.api.__all__:
+        function = getattr(mrcal.api, name)
+        if inspect.isfunction(function):
+            signature = inspect.signature(function)
+            assert signature.return_annotation is not inspect.Signature.empty, name
+            assert signature.parameters["study" if "study" in signature.parameters else
+                                        next(iter(signature.parameters))].annotation \
+                is not inspect.Parameter.empty, name
 
 
 def test_a_registry_pickles_by_reference_as_a_study_sent_to_a_worker_does():
