@@ -20,6 +20,7 @@ of its configuration in the same class) stay free of any plug-in framework.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import logging
 import sys
@@ -125,7 +126,7 @@ class Registry:
         if self._loaded:
             return
         self._loaded = True
-        for point in entry_points(group=self.group):
+        for point in _installed_entry_points(tuple(sys.path)).select(group=self.group):
             self._load_one(point)
 
     def _load_one(self, point):
@@ -202,8 +203,9 @@ class Registry:
         missing = missing_members(product, self.contract)
         if missing:
             raise DynamicsError(self.key, f"the builder of {name!r} returned an instance of "
-                                f"{type(product).__name__}, which lacks {', '.join(missing)} of the {self.contract.__name__} "
-                                f"contract ({', '.join(protocol_members(self.contract))})")
+                                f"{type(product).__name__}, which lacks {', '.join(missing)} "
+                                f"of the {self.contract.__name__} contract "
+                                f"({', '.join(protocol_members(self.contract))})")
         return product
 
     def __repr__(self) -> str:
@@ -221,6 +223,13 @@ def _defined(module, group):
     """The registry of ``group`` defined by ``module`` (imported if need be)."""
     importlib.import_module(module)
     return _DEFINED[module, group]
+
+
+@functools.lru_cache(maxsize=4)
+def _installed_entry_points(path):
+    """Every entry point of the distributions on ``path`` (sys.path as a tuple): one scan of
+    the installed metadata (about 20 ms) for all the registries of a process, not one each."""
+    return entry_points()
 
 
 def protocol_members(protocol: type) -> tuple[str, ...]:

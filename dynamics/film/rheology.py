@@ -99,8 +99,8 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return bingham.centre_drop(a, k, Z, self.nu)[0]
 
-    def film_load(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike, half_length: float,
-                  drop_to_cavitation: float) -> np.ndarray:
+    def film_load(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                  half_length: float, drop_to_cavitation: float) -> np.ndarray:
         """int_{-L/2}^{L/2} (p_d - p_A) dZ, Pa m, the cavitated zone held at p_cav.
 
         Parameters
@@ -227,5 +227,6 @@ def rheology(model: str, kappa: float = DEFAULT_KAPPA) -> Rheology:
         raise DynamicsError("model", f"must be one of {tuple(RHEOLOGIES)}, got {model!r}"
                             f"{RHEOLOGIES.why_missing(model)}")
     builder = RHEOLOGIES[model]
-    takes_kappa = "kappa" in getattr(builder, "__dataclass_fields__", {})
+    takes_kappa = dataclasses.is_dataclass(builder) and \
+        "kappa" in {field.name for field in dataclasses.fields(builder)}
     return RHEOLOGIES.build(model, **({"kappa": kappa} if takes_kappa else {}))

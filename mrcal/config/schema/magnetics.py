@@ -81,7 +81,6 @@ _GEOMETRY = {
 }
 
 
-
 def _built_in_curve(name):
     """The builder of fem.BH_CURVES[name] (fem is imported only then: it loads scikit-fem)."""
     def curve():
