@@ -6,14 +6,15 @@ The chain: ``geometry`` (damper cross-section, mesh) -> ``fem`` (planar magnetos
 
 The library API (:mod:`mrcal.api`) is available at the top level: ``mrcal.Study``,
 ``mrcal.calibrate``, ``mrcal.campbell``, ``mrcal.simulate``, ``mrcal.compare``, ``mrcal.mesh``,
-``mrcal.run``. It is imported on first use, so ``import mrcal`` stays light.
+``mrcal.run``. It is imported on first use, so ``import mrcal`` stays light. ``mrcal.plugins``
+holds the registries of the configuration's choices a user extends (docs/extending.md).
 """
 
 __version__ = "0.1.0"
 DISTRIBUTION = "mrcal-sfd"
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> object:
     import importlib
 
     api = importlib.import_module("mrcal.api")
@@ -22,7 +23,7 @@ def __getattr__(name):
     raise AttributeError(f"module 'mrcal' has no attribute {name!r}")
 
 
-def __dir__():
+def __dir__() -> list[str]:
     import importlib
 
     api = importlib.import_module("mrcal.api")

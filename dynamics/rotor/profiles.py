@@ -7,6 +7,10 @@ Each speed profile also knows the range of speeds a run up to t_end reaches (``s
 A current profile gives the coil current I(t, omega) [A].
 
 Every method accepts a scalar time or a numpy array of times (s) and returns the same shape.
+The contracts are :class:`dynamics.protocols.SpeedProfile` (``omega_at``, ``epsilon_at``,
+``angle_at``, ``speed_range``; ``state_at`` optional) and :class:`dynamics.protocols.CurrentProfile`;
+a profile of a user's own becomes a ``speed.profile`` choice through
+``mrcal.plugins.speed_profiles`` (docs/extending.md).
 """
 
 from __future__ import annotations
