@@ -10,8 +10,6 @@ foreign classes they have no compiled form, so the damper integrates them on its
 (numpy) path, and the orbit must equal the built-in bilinear/quadratic run (compiled kernel).
 """
 
-import dataclasses
-import json
 import os
 import subprocess
 import sys
