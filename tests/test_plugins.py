@@ -394,3 +394,14 @@ def test_a_registry_pickles_by_reference_as_a_study_sent_to_a_worker_does():
     study = pickle.loads(pickle.dumps(mrcal.Study.default()))
     assert study.schema["speed"]["profile"].choices is mrcal.plugins.speed_profiles
     assert pickle.loads(pickle.dumps(mrcal.plugins.rheologies)) is mrcal.plugins.rheologies
+
+
+def test_the_report_describes_a_plugin_yield_stress_law(registered):
+    # the fluid caveat read a table's rows of every law but the quadratic one
+    from mrcal.report.page import fluid_caveat
+
+    study = mrcal.Study.default().with_values({"fluid.yield_stress": "python_quadratic",
+                                               "fluid.k_tau_Pa_per_T2": 150.0})
+    text = fluid_caveat(study, None)
+    # tau_y(0.5 T) = 150 Pa/T^2 x 0.25 T^2 = 37.5 Pa
+    assert "yield-stress law python_quadratic" in text and "0.0375 kPa at 0.5 T" in text

@@ -297,6 +297,10 @@ def fluid_caveat(study, summary):
     eta = fluid_viscosity(study)
     if fluid["yield_stress"] == "quadratic":
         text = _quadratic_fluid(fluid["k_tau"])
+    elif not hasattr(stress, "inductions"):  # a plug-in's law (mrcal.plugins): no table
+        text = (f"**Fluid:** yield-stress law {stress.name} (fluid.yield_stress = "
+                f"{fluid['yield_stress']!r}, a plug-in: "
+                f"{float(stress.tau_y(np.array(0.5))) / 1e3:.3g} kPa at 0.5 T).")
     else:
         b, tau = np.asarray(stress.inductions), np.asarray(stress.stresses)
         half = float(stress.tau_y(np.array(0.5)))
