@@ -44,4 +44,7 @@ def plain(value):
         return float(value)
     if value is None or isinstance(value, str):
         return value
-    return repr(value)
+    # an object of the user's without a summary: its class, its name if it has one, its repr
+    name = getattr(value, "name", None)
+    return {"kind": type(value).__name__, **({"name": name} if isinstance(name, str) else {}),
+            "repr": repr(value)}

@@ -19,12 +19,22 @@ Parameter studies and the optimised schedule run on an executor (a process pool 
 
     spec = mrcal.parse_study_file("study.toml")
     result = mrcal.run_study(spec, "out/study", mrcal.LocalExecutor(4))  # .rows, .page
+
+A user's own speed profile, rheology, yield-stress law, B-H curve, coil model or executor
+becomes a configuration choice through :mod:`mrcal.plugins` (``mrcal.plugins.speed_profiles
+.register(name, builder)``, or an entry point of an installed package): docs/extending.md.
 """
+
+from __future__ import annotations
 
 import functools
 import inspect
+import operator
 import os
+from collections.abc import Callable
+from typing import Any
 
+from dynamics import InductionLaw
 from mrcal.config import Study
 from mrcal.errors import ArgumentError, ConfigError, short_repr
 from mrcal.stages import calibrate as _calibrate, campbell as _campbell, compare as _compare
@@ -37,11 +47,13 @@ from mrcal.stages.mesh import MeshOptions, MeshResult
 from mrcal.scenario import CurrentCase, Scenario
 from mrcal.stages.run import RunOptions
 from mrcal.stages.simulate import RunStopped, RunUpCase, RunUps, SimulateOptions
+from mrcal import plugins
 from mrcal import studies as _studies
 from mrcal.studies import (DaskExecutor, LocalExecutor, StudyOptions, StudyResult, StudySpec)
+from mrcal.studies.executors import Executor
 from mrcal.studies import optimize as _optimize
 from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeOptions,
-                                    ScheduleObjective, default_space)
+                                    ScheduleObjective, ScheduleSpace, default_space)
 
 # --------------------------------------------------------------------------- argument checks
 # Every public function checks its arguments at entry and raises ArgumentError (a ValueError
@@ -49,7 +61,20 @@ from mrcal.studies.optimize import (ControlWindow, OptimizationResult, OptimizeO
 # validation as the command line (Study.with_values, mrcal.config.schema.validate).
 
 
-def _kind(*kinds, hint=""):
+Check = Callable[[str, Any], Any]
+"""An argument check: ``check(argument name, value) -> value`` or ArgumentError; its
+``annotation`` (what it accepts) becomes the argument's type hint in :func:`_checked`."""
+
+
+def _accepts(annotation: Any) -> Callable[[Check], Check]:
+    """Decorator: the check accepts values of ``annotation``."""
+    def mark(check):
+        check.annotation = annotation
+        return check
+    return mark
+
+
+def _kind(*kinds: type, hint: str = "") -> Check:
     """A check that the argument is an instance of one of ``kinds``."""
     names = " or ".join("None" if k is type(None) else k.__name__ for k in kinds)
 
@@ -58,14 +83,26 @@ def _kind(*kinds, hint=""):
             raise ArgumentError(f"{name}: expected {names}{hint}, got "
                                 f"{type(value).__name__} {short_repr(value)}")
         return value
+    check.annotation = functools.reduce(operator.or_, kinds)
     return check
 
 
 _STUDY = _kind(Study, hint=" (e.g. mrcal.Study.default() or mrcal.Study.from_toml(path))")
-_EXECUTOR = _kind(LocalExecutor, DaskExecutor)
 
 
-def _folder(name, value):
+@_accepts(Executor)
+def _executor(name: str, value: Any) -> Executor:
+    """An executor: mrcal.LocalExecutor, mrcal.DaskExecutor or any object of the Executor
+    contract (a context manager with ``completed`` and ``map``)."""
+    return _kind(Executor, hint=" (mrcal.LocalExecutor, mrcal.DaskExecutor or an object with "
+                 "__enter__, __exit__, completed and map)")(name, value)
+
+
+_EXECUTOR = _executor
+
+
+@_accepts(str | os.PathLike)
+def _folder(name: str, value: Any) -> str | os.PathLike:
     """A folder argument: a non-empty str or path-like."""
     if not isinstance(value, (str, os.PathLike)) or not os.fspath(value):
         raise ArgumentError(f"{name}: expected the path of a folder (str or pathlib.Path), "
@@ -73,17 +110,17 @@ def _folder(name, value):
     return value
 
 
-def _law(name, value):
+@_accepts(InductionLaw | Calibration | None)
+def _law(name: str, value: Any) -> InductionLaw | None:
     """An induction law, or a Calibration (its ``.law``), or None."""
-    from dynamics import InductionLaw
-
     if isinstance(value, Calibration):
         return value.law
     return _kind(InductionLaw, type(None), hint=" (e.g. mrcal.calibrate(study).law)")(name,
                                                                                       value)
 
 
-def _calibration(name, value):
+@_accepts(Calibration | dict | str | os.PathLike)
+def _calibration(name: str, value: Any) -> Calibration | dict | str | os.PathLike:
     """A Calibration, a calibration record (checked as a calibration.json is) or its path."""
     from mrcal.calibration.record import check_record
 
@@ -94,13 +131,15 @@ def _calibration(name, value):
     return value
 
 
-def _mesh_options(name, value):
+@_accepts(MeshOptions)
+def _mesh_options(name: str, value: Any) -> MeshOptions:
     _kind(MeshOptions)(name, value)
     _kind(int, float, hint=" (m)")(f"{name}.eccentricity", value.eccentricity)
     return value
 
 
-def _objective(name, value):
+@_accepts(Callable[..., float])
+def _objective(name: str, value: Any) -> Callable[..., float]:
     """An objective of :func:`optimize`: a callable with ``names`` and ``bounds``."""
     if not callable(value) or not all(hasattr(value, a) for a in ("names", "bounds")):
         raise ArgumentError(f"{name}: expected a callable with names and bounds (e.g. "
@@ -108,8 +147,10 @@ def _objective(name, value):
     return value
 
 
-def _checked(function, **checks):
-    """``function`` with its arguments checked by ``checks`` (argument name -> check)."""
+def _checked(function: Callable[..., Any], returns: Any, **checks: Check) -> Callable[..., Any]:
+    """``function`` with its arguments checked by ``checks`` (argument name -> check), typed:
+    each checked argument is annotated with what its check accepts, the result with
+    ``returns`` (the signature ``help()`` and an editor show, and ``typing.get_type_hints``)."""
     signature = inspect.signature(function)
 
     @functools.wraps(function)
@@ -123,26 +164,33 @@ def _checked(function, **checks):
             bound.arguments[name] = check(name, bound.arguments[name])
         return function(*bound.args, **bound.kwargs)
 
+    hints = {name: check.annotation for name, check in checks.items()}
+    wrapper.__signature__ = signature.replace(
+        parameters=[p.replace(annotation=hints.get(p.name, p.annotation))
+                    for p in signature.parameters.values()], return_annotation=returns)
+    wrapper.__annotations__ = {**function.__annotations__, **hints, "return": returns}
     return wrapper
 
 
-calibrate = _checked(_calibrate.calibrate, study=_STUDY, options=_kind(CalibrateOptions))
-campbell = _checked(_campbell.campbell, study=_STUDY)
-compare = _checked(_compare.compare, calibration=_calibration)
-mesh = _checked(_mesh.mesh, study=_STUDY, options=_mesh_options)
-simulate = _checked(_simulate.simulate, study=_STUDY, law=_law,
+calibrate = _checked(_calibrate.calibrate, Calibration, study=_STUDY,
+                     options=_kind(CalibrateOptions))
+campbell = _checked(_campbell.campbell, CampbellResult, study=_STUDY)
+compare = _checked(_compare.compare, Comparison, calibration=_calibration)
+mesh = _checked(_mesh.mesh, MeshResult, study=_STUDY, options=_mesh_options)
+simulate = _checked(_simulate.simulate, RunUps, study=_STUDY, law=_law,
                     options=_kind(SimulateOptions))
-resolve_scenario = _checked(_simulate.resolve_scenario, study=_STUDY, law=_law,
+resolve_scenario = _checked(_simulate.resolve_scenario, Scenario, study=_STUDY, law=_law,
                             options=_kind(SimulateOptions))
-run = _checked(_run.run, study=_STUDY, out=_folder, options=_kind(RunOptions))
-parse_study_file = _checked(_studies.parse_study_file, path=_kind(str, os.PathLike))
-run_study = _checked(_studies.run_study, spec=_kind(StudySpec), out=_folder,
+run = _checked(_run.run, dict, study=_STUDY, out=_folder, options=_kind(RunOptions))
+parse_study_file = _checked(_studies.parse_study_file, StudySpec, path=_kind(str, os.PathLike))
+run_study = _checked(_studies.run_study, StudyResult, spec=_kind(StudySpec), out=_folder,
                      executor=_EXECUTOR, options=_kind(StudyOptions))
-default_space = _checked(default_space, study=_STUDY)
-bearing_coefficients = _checked(_bearing.bearing_coefficients, study=_STUDY, law=_law)
-ross_bearing = _checked(_bearing.ross_bearing, study=_STUDY, law=_law)
-optimize = _checked(_optimize.optimize, objective=_objective, executor=_EXECUTOR,
-                    options=_kind(OptimizeOptions))
+default_space = _checked(default_space, ScheduleSpace, study=_STUDY)
+bearing_coefficients = _checked(_bearing.bearing_coefficients, BearingMap, study=_STUDY,
+                                law=_law)
+ross_bearing = _checked(_bearing.ross_bearing, Any, study=_STUDY, law=_law)  # ross.BearingElement
+optimize = _checked(_optimize.optimize, OptimizationResult, objective=_objective,
+                    executor=_EXECUTOR, options=_kind(OptimizeOptions))
 
 __all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult", "Comparison",
            "ConfigError", "ControlWindow", "DaskExecutor", "LocalExecutor", "MeshOptions",
@@ -150,5 +198,5 @@ __all__ = ["ArgumentError", "CalibrateOptions", "Calibration", "CampbellResult",
            "RunUpCase", "RunUps", "ScheduleObjective", "SimulateOptions", "Study",
            "StudyOptions", "StudyResult", "StudySpec", "calibrate", "campbell", "compare",
            "default_space", "mesh", "optimize", "parse_study_file", "run", "run_study",
-           "simulate", "BearingMap", "bearing_coefficients", "ross_bearing", "Scenario",
-           "CurrentCase", "resolve_scenario"]
+           "simulate", "BearingMap", "bearing_coefficients", "ross_bearing", "Executor",
+           "plugins", "Scenario", "CurrentCase", "resolve_scenario"]

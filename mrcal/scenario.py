@@ -156,6 +156,18 @@ class Scenario:
         """Whether the low, high and controlled cases all run (the paper's findings need them)."""
         return all(role in self.cases for role in PAPER_ROLES)
 
+    def fluid_summary(self) -> dict:
+        """What the fluid's yield-stress law gives, whatever law it is (a report cannot evaluate
+        a user's law from its name): tau_y at 0.5 T, and B and tau_y at the concentric film for
+        the low and the high current."""
+        stress, law, c = self.damper.yield_stress, self.damper.law, self.damper.clearance
+        currents = [self.levels.low, self.levels.high]
+        inductions = [float(law.B(c, i)) for i in currents]
+        return {"yield_stress_at_half_tesla_Pa": float(stress.tau_y(np.array(0.5))),
+                "concentric_film": {
+                    "current_A": currents, "induction_T": inductions,
+                    "yield_stress_Pa": [float(stress.tau_y(np.array(b))) for b in inductions]}}
+
     def summary(self) -> dict:
         """The scenario as JSON data (SI, units in the keys): what ``summary.json`` records
         and the report reads back."""
@@ -170,4 +182,5 @@ class Scenario:
                 "campbell_max_speed_rad_per_s": float(self.campbell_speeds[-1]),
                 "campbell_points": int(self.campbell_speeds.size),
                 "min_film_m": self.min_film, "can_stick": self.can_stick,
+                "fluid": self.fluid_summary(),
                 **({"drive": plain(self.drive)} if self.drive is not None else {})}

@@ -46,12 +46,12 @@ def test_the_realistic_rig_is_the_documented_design():
 def test_the_fluid_caveat_describes_the_yield_stress_law_the_run_used():
     from mrcal.config.schema.dynamics import resolved_scenario
     from mrcal.report.page import fluid_caveat
-    text = fluid_caveat(resolved_scenario(realistic()).summary(), None)
+    text = fluid_caveat(resolved_scenario(realistic()).summary())
     # MRF-132DG's curve gives 28 kPa at 0.5 T (issue 21; 27.9 kPa on the table's 0.1 T rows,
     # whose zero-field row drops the fit's 0.14 kPa offset), not the paper rig's k_tau B^2
     assert "MRF-132DG" in text and "27.9 kPa at 0.5 T" in text and "k_tau" not in text
     assert "0.112 Pa s" in text
-    paper = fluid_caveat(resolved_scenario(mrcal.Study.default()).summary(), None)
+    paper = fluid_caveat(resolved_scenario(mrcal.Study.default()).summary())
     assert "k_tau = 150 Pa/T²" in paper and "0.33 Pa s" in paper
 
 

@@ -104,11 +104,11 @@ def test_the_realistic_fluid_caveat_describes_mrf_132dg_not_k_tau(tmp_path):
     from mrcal.report.page import fluid_caveat
 
     study = mrcal.Study.from_toml(EXAMPLES / "realistic.toml")
-    text = fluid_caveat(resolved_scenario(study).summary(), None)
+    text = fluid_caveat(resolved_scenario(study).summary())
     assert "MRF-132DG" in text and "k_tau" not in text and "0.112 Pa s" in text
     # the caveat of a study whose fluid.k_tau is changed but not used still names MRF-132DG
     other = study.with_values({"fluid.k_tau_Pa_per_T2": 999.0})
-    assert "999" not in fluid_caveat(resolved_scenario(other).summary(), None)
+    assert "999" not in fluid_caveat(resolved_scenario(other).summary())
 
 
 def test_the_optimisers_window_stays_inside_a_speed_table_that_stops_at_250():

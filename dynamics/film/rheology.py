@@ -22,16 +22,23 @@ Bingham family's closed forms (:mod:`dynamics.film.bingham`) that the damper ker
 :class:`BilinearBingham` return their nu unless a subclass overrides one of their methods (the
 kernel would silently ignore the override); any other class (no method, or None) is integrated
 through its own array methods (the damper's generic path, slower but the same quadrature).
-:data:`RHEOLOGIES` maps the configuration's ``damper.model`` strings to the classes.
+:data:`RHEOLOGIES` maps the configuration's ``damper.model`` strings to the classes: a registry
+(:class:`dynamics.registry.Registry`) a user extends with ``RHEOLOGIES.register(name, cls)`` or the
+entry-point group ``mrcal.rheologies``; the contract is :class:`dynamics.protocols.Rheology`.
 """
+
+from __future__ import annotations
 
 import dataclasses
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.defaults import KAPPA
 from dynamics.errors import DynamicsError
 from dynamics.film import bingham
+from dynamics.protocols import Rheology
+from dynamics.registry import Registry
 from dynamics.summary import Summarised
 
 DEFAULT_KAPPA = KAPPA.value
@@ -39,12 +46,12 @@ DEFAULT_KAPPA = KAPPA.value
 (:data:`dynamics.defaults.KAPPA`)."""
 
 
-def plug_gradient(h, tau_y):
+def plug_gradient(h: ArrayLike, tau_y: ArrayLike) -> np.ndarray:
     """a = 2 tau_y / h, Pa/m: the gradient at which the wall stress reaches the yield stress."""
     return 2 * tau_y / h
 
 
-def newtonian_coefficient(h, eta, hdot):
+def newtonian_coefficient(h: ArrayLike, eta: float, hdot: ArrayLike) -> np.ndarray:
     """k = 12 eta |hdot| / h^3, Pa/m^2: the Newtonian gradient is k Z."""
     return (12 * eta) * np.abs(hdot) / (h * h * h)
 
@@ -55,11 +62,12 @@ class _BinghamFamily:
     integrated in closed form by :mod:`dynamics.film.bingham` (docs/theory.md §3, §4)."""
 
     @property
-    def nu(self):
+    def nu(self) -> float:
         """1 / kappa of the unyielded core (-); 0 for the rigid plug of the Bingham fluid."""
         raise NotImplementedError
 
-    def gradient(self, h, tau_y, eta, hdot, Z):
+    def gradient(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                 Z: ArrayLike) -> np.ndarray:
         """Pressure gradient p' at Z >= 0, Pa/m, of the sign of hdot.
 
         Parameters
@@ -83,7 +91,8 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return np.sign(hdot) * bingham.gradient(a, k * Z, self.nu)[0]
 
-    def centre_drop(self, h, tau_y, eta, hdot, Z):
+    def centre_drop(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                    Z: ArrayLike) -> np.ndarray:
         """int_0^Z |p'| dZ, Pa: the pressure difference between Z and the middle plane.
 
         Parameters as in ``gradient``; returns ndarray, Pa (>= 0).
@@ -91,7 +100,8 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return bingham.centre_drop(a, k, Z, self.nu)[0]
 
-    def film_load(self, h, tau_y, eta, hdot, half_length, drop_to_cavitation):
+    def film_load(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                  half_length: float, drop_to_cavitation: float) -> np.ndarray:
         """int_{-L/2}^{L/2} (p_d - p_A) dZ, Pa m, the cavitated zone held at p_cav.
 
         Parameters
@@ -111,7 +121,7 @@ class _BinghamFamily:
         a, k = plug_gradient(h, tau_y), newtonian_coefficient(h, eta, hdot)
         return bingham.film_load(a, k, np.sign(hdot), half_length, drop_to_cavitation, self.nu)
 
-    def compiled(self):
+    def compiled(self) -> float | None:
         """nu (-) of the compiled closed forms, or None when a subclass changes a method that
         they replace (``nu``, ``gradient``, ``centre_drop``, ``film_load``, ``yield_margin``)."""
         owner = next((c for c in type(self).__mro__ if c in _BUILT_IN), None)
@@ -136,7 +146,7 @@ class Bingham(_BinghamFamily, Summarised):
     integrator of :mod:`dynamics.rotor.stick` (docs/theory.md §8)."""
 
     @property
-    def nu(self):
+    def nu(self) -> float:
         """0: the unyielded core is rigid."""
         return 0.0
 
@@ -165,11 +175,12 @@ class BilinearBingham(_BinghamFamily, Summarised):
             raise DynamicsError("kappa", f"must be a finite number > 1.0, got {value!r}")
 
     @property
-    def nu(self):
+    def nu(self) -> float:
         """1 / kappa (-)."""
         return 1.0 / self.kappa
 
-    def yield_margin(self, h, tau_y, eta, hdot, half_length):
+    def yield_margin(self, h: ArrayLike, tau_y: ArrayLike, eta: float, hdot: ArrayLike,
+                     half_length: float) -> np.ndarray:
         """nu a - k L/2, Pa/m: >= 0 where the film is unyielded up to its ends.
 
         Parameters as in ``film_load``; returns ndarray, Pa/m.
@@ -182,31 +193,35 @@ _BUILT_IN = (Bingham, BilinearBingham)
 _COMPILED_METHODS = ("nu", "gradient", "centre_drop", "film_load", "yield_margin")
 
 
-def compiled_nu(rheology):
+def compiled_nu(rheology: Rheology) -> float | None:
     """nu = 1 / kappa of a rheology the compiled damper kernel implements (its ``compiled()``),
     else None (no such method, or it returns None)."""
     compiled = getattr(rheology, "compiled", None)
     return compiled() if callable(compiled) else None
 
 
-RHEOLOGIES = {"bingham": Bingham, "bilinear": BilinearBingham}
-"""The configuration's ``damper.model`` names -> rheology classes (``BilinearBingham`` takes
-``kappa``)."""
+RHEOLOGIES = Registry("damper.model", "mrcal.rheologies",
+                      {"bingham": Bingham, "bilinear": BilinearBingham}, contract=Rheology)
+"""The configuration's ``damper.model`` names -> rheology builders: a class (or callable) whose
+parameters named like keys of [damper] (``kappa``) are filled from the configuration; the
+built-ins are the classes, ``BilinearBingham`` taking ``kappa``."""
 
 
-def rheology(model, kappa=DEFAULT_KAPPA):
+def rheology(model: str, kappa: float = DEFAULT_KAPPA) -> Rheology:
     """The rheology named by the configuration's ``damper.model``.
 
     Parameters
     ----------
     model : str
-        "bilinear" or "bingham" (a key of :data:`RHEOLOGIES`).
+        "bilinear", "bingham" or a registered choice (a key of :data:`RHEOLOGIES`).
     kappa : float
-        Viscosity ratio of the bilinear core (-); ignored by "bingham".
+        Viscosity ratio of the bilinear core (-); ignored by "bingham", passed to a registered
+        builder that takes a ``kappa``.
 
     Returns
     -------
-    Bingham or BilinearBingham
+    Rheology
+        Bingham, BilinearBingham or the registered builder's product.
 
     Raises
     ------
@@ -214,5 +229,9 @@ def rheology(model, kappa=DEFAULT_KAPPA):
         An unknown name (``field`` "model") or a bad kappa (``field`` "kappa").
     """
     if model not in RHEOLOGIES:
-        raise DynamicsError("model", f"must be one of {tuple(RHEOLOGIES)}, got {model!r}")
-    return BilinearBingham(kappa) if model == "bilinear" else Bingham()
+        raise DynamicsError("model", f"must be one of {tuple(RHEOLOGIES)}, got {model!r}"
+                            f"{RHEOLOGIES.why_missing(model)}")
+    builder = RHEOLOGIES[model]
+    takes_kappa = dataclasses.is_dataclass(builder) and \
+        "kappa" in {field.name for field in dataclasses.fields(builder)}
+    return RHEOLOGIES.build(model, **({"kappa": kappa} if takes_kappa else {}))

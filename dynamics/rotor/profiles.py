@@ -7,12 +7,19 @@ Each speed profile also knows the range of speeds a run up to t_end reaches (``s
 A current profile gives the coil current I(t, omega) [A].
 
 Every method accepts a scalar time or a numpy array of times (s) and returns the same shape.
+The contracts are :class:`dynamics.protocols.SpeedProfile` (``omega_at``, ``epsilon_at``,
+``angle_at``, ``speed_range``; ``state_at`` optional) and :class:`dynamics.protocols.CurrentProfile`;
+a profile of a user's own becomes a ``speed.profile`` choice through
+``mrcal.plugins.speed_profiles`` (docs/extending.md).
 """
+
+from __future__ import annotations
 
 import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dynamics.errors import DynamicsError
 from dynamics.summary import Summarised
@@ -63,24 +70,24 @@ class ConstantSpeed(Summarised):
         if not math.isfinite(self.omega):
             raise DynamicsError("omega", f"must be finite, got {self.omega!r}")
 
-    def omega_at(self, t):
+    def omega_at(self, t: ArrayLike) -> np.ndarray:
         """Angular speed at ``t`` (s), rad/s."""
         return np.full_like(np.asarray(t, dtype=float), self.omega)
 
-    def epsilon_at(self, t):
+    def epsilon_at(self, t: ArrayLike) -> np.ndarray:
         """Angular acceleration at ``t`` (s), rad/s^2."""
         return np.zeros_like(np.asarray(t, dtype=float))
 
-    def angle_at(self, t):
+    def angle_at(self, t: ArrayLike) -> np.ndarray:
         """Imbalance angle phi_T at ``t`` (s), rad."""
         return self.phi_T0 + self.omega * np.asarray(t, dtype=float)
 
     @property
-    def end_time(self):
+    def end_time(self) -> float:
         """Time after which the speed no longer changes, s."""
         return 0.0
 
-    def speed_range(self, t_end):
+    def speed_range(self, t_end: float) -> tuple[float, float]:
         """Speeds reached on [0, t_end]: (omega, omega).
 
         Parameters
@@ -141,19 +148,19 @@ class SineRamp(Summarised):
         tau = (np.asarray(t, dtype=float) - self.ramp_start) / self.ramp_duration
         return np.clip(tau, 0.0, 1.0)
 
-    def omega_at(self, t):
+    def omega_at(self, t: ArrayLike) -> np.ndarray:
         """Angular speed at ``t`` (s), rad/s."""
         d = self.omega_end - self.omega_start
         return self.omega_start + 0.5 * d * (1.0 - np.cos(np.pi * self._tau(t)))
 
-    def epsilon_at(self, t):
+    def epsilon_at(self, t: ArrayLike) -> np.ndarray:
         """Angular acceleration at ``t`` (s), rad/s^2 (zero outside the ramp)."""
         d = self.omega_end - self.omega_start
         tau = self._tau(t)
         inside = (tau > 0.0) & (tau < 1.0)
         return np.where(inside, 0.5 * d * np.pi / self.ramp_duration * np.sin(np.pi * tau), 0.0)
 
-    def angle_at(self, t):
+    def angle_at(self, t: ArrayLike) -> np.ndarray:
         """Imbalance angle phi_T at ``t`` (s), rad: the exact integral of omega."""
         t = np.asarray(t, dtype=float)
         d = self.omega_end - self.omega_start
@@ -163,7 +170,7 @@ class SineRamp(Summarised):
         after = np.maximum(t - self.ramp_start - self.ramp_duration, 0.0)
         return self.phi_T0 + self.omega_start * t + ramp + d * after
 
-    def state_at(self, t):
+    def state_at(self, t: float) -> tuple[float, float, float]:
         """(omega rad/s, epsilon rad/s^2, phi_T rad) at one time ``t`` (s), as floats: the
         same formulas as the array methods in scalar arithmetic, for the integrators, which ask
         for one time at every step (three numpy calls cost about 20 us, this 1 us)."""
@@ -177,11 +184,11 @@ class SineRamp(Summarised):
         return omega, epsilon, self.phi_T0 + self.omega_start * t + ramp + d * after
 
     @property
-    def end_time(self):
+    def end_time(self) -> float:
         """Time at which the ramp ends, s."""
         return self.ramp_start + self.ramp_duration
 
-    def speed_range(self, t_end):
+    def speed_range(self, t_end: float) -> tuple[float, float]:
         """Speeds reached on [0, t_end]: omega is monotonic in t, so its ends bound it.
 
         Parameters
@@ -235,17 +242,17 @@ class SpeedTable(Summarised):
             else np.asarray(self.omegas)
         return t, w
 
-    def omega_at(self, t):
+    def omega_at(self, t: ArrayLike) -> np.ndarray:
         """Angular speed at ``t`` (s), rad/s."""
         return np.interp(np.asarray(t, dtype=float), self.times, self.omegas)
 
-    def epsilon_at(self, t):
+    def epsilon_at(self, t: ArrayLike) -> np.ndarray:
         """Angular acceleration at ``t`` (s), rad/s^2: slope of the current segment."""
         tt, ww = np.asarray(self.times), np.asarray(self.omegas)
         slopes = np.concatenate(([0.0], np.diff(ww) / np.diff(tt), [0.0]))
         return slopes[np.searchsorted(tt, np.asarray(t, dtype=float), side="right")]
 
-    def angle_at(self, t):
+    def angle_at(self, t: ArrayLike) -> np.ndarray:
         """Imbalance angle phi_T at ``t`` (s), rad: exact integral of the piecewise-linear omega."""
         t = np.asarray(t, dtype=float)
         tt, ww = self._arrays()
@@ -257,11 +264,11 @@ class SpeedTable(Summarised):
         return self.phi_T0 + cumulative[i] + 0.5 * (ww[i] + w_here) * dt
 
     @property
-    def end_time(self):
+    def end_time(self) -> float:
         """Time of the last row, s."""
         return self.times[-1]
 
-    def speed_range(self, t_end):
+    def speed_range(self, t_end: float) -> tuple[float, float]:
         """Speeds reached on [0, t_end]: omega is linear between rows, so its extremes lie at
         t = 0, t_end or a row inside the run.
 
@@ -296,7 +303,7 @@ class ConstantCurrent(Summarised):
         if not (math.isfinite(self.current) and self.current >= 0):
             raise DynamicsError("current", f"must be finite and >= 0 A, got {self.current!r}")
 
-    def __call__(self, t, omega):
+    def __call__(self, t: ArrayLike, omega: ArrayLike) -> float | np.ndarray:
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
         if isinstance(omega, float):          # one time of an integrator: no array
             return float(self.current)
@@ -323,7 +330,7 @@ class CurrentVsSpeed(Summarised):
         object.__setattr__(self, "speeds", tuple(w))
         object.__setattr__(self, "currents", tuple(i))
 
-    def __call__(self, t, omega):
+    def __call__(self, t: ArrayLike, omega: ArrayLike) -> float | np.ndarray:
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
         return np.interp(np.asarray(omega, dtype=float), self.speeds, self.currents)
 
@@ -344,7 +351,7 @@ class CurrentVsTime(Summarised):
         object.__setattr__(self, "times", tuple(t))
         object.__setattr__(self, "currents", tuple(i))
 
-    def __call__(self, t, omega):
+    def __call__(self, t: ArrayLike, omega: ArrayLike) -> float | np.ndarray:
         """Current at time ``t`` (s) and speed ``omega`` (rad/s), A."""
         return np.interp(np.asarray(t, dtype=float), self.times, self.currents) + 0.0 * np.asarray(
             omega, dtype=float)

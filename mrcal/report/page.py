@@ -16,7 +16,6 @@ from pathlib import Path
 
 import numpy as np
 
-from dynamics.film.yield_stress import QuadraticYieldStress, TabulatedYieldStress
 from mrcal import __version__
 from mrcal.io.output import read_csv, read_json, save_figure, write_text
 from mrcal.report.findings import paragraph as findings_module
@@ -294,58 +293,31 @@ def nonlinear_caveat(calibration):
             "Saturation below.")
 
 
-def law_of_summary(law):
-    """The dynamics induction law of summary.json's ``law`` (paper form or tabulated), or None."""
-    from dynamics import PaperLaw, TabulatedLaw
-    if not law:
-        return None
-    if law.get("kind") == "tabulated":
-        return TabulatedLaw.from_table(law["table"])
-    return PaperLaw(X1=law["X1_A_per_T"], X2=law["X2_A_per_T_m"])
-
-
-def yield_stress_of_summary(summary):
-    """The yield-stress law a damper summary names (``yield_stress``), or None for a law the
-    report cannot rebuild (a user's class: the caveat then gives its name only)."""
-    kind = summary.get("kind")
-    if kind == "QuadraticYieldStress":
-        return QuadraticYieldStress(summary["k_tau_Pa_per_T2"])
-    if kind == "TabulatedYieldStress":
-        return TabulatedYieldStress(tuple(summary["inductions_T"]),
-                                    tuple(summary["stresses_Pa"]), summary.get("name", "table"))
-    return None
-
-
-def fluid_caveat(scenario, summary):
+def fluid_caveat(scenario):
     """The sentence describing the fluid the run used, from its scenario (summary.json's
-    ``scenario``): its yield-stress law (for the paper's tau_y = k_tau B^2, against commercial
-    fluids), its viscosity and the yield stresses the run-up's law gives at the concentric
-    film."""
-    damper = scenario["damper"]
-    stress = yield_stress_of_summary(damper["yield_stress"])
-    if isinstance(stress, QuadraticYieldStress):
-        text = _quadratic_fluid(stress.k_tau)
-    elif stress is not None:
-        b, tau = np.asarray(stress.inductions), np.asarray(stress.stresses)
-        half = float(stress.tau_y(np.array(0.5)))
-        text = (f"**Fluid:** yield-stress law {stress.name} (τ_y(B) tabulated on {b.size} rows, "
+    ``scenario``, :meth:`mrcal.Scenario.summary`): its yield-stress law (for the paper's
+    tau_y = k_tau B^2, against commercial fluids), its viscosity and the yield stresses the
+    run-up's law gives at the concentric film, as the run recorded them."""
+    damper, fluid = scenario["damper"], scenario["fluid"]
+    law, half = damper["yield_stress"], fluid["yield_stress_at_half_tesla_Pa"]
+    if law.get("kind") == "QuadraticYieldStress":
+        text = _quadratic_fluid(law["k_tau_Pa_per_T2"])
+    elif law.get("kind") == "TabulatedYieldStress":
+        b, tau = law["inductions_T"], law["stresses_Pa"]
+        text = (f"**Fluid:** yield-stress law {law['name']} (τ_y(B) tabulated on {len(b)} rows, "
                 f"linear between them: {half / 1e3:.3g} kPa at 0.5 T, {tau[-1] / 1e3:.3g} kPa "
                 f"from {b[-1]:g} T on, where it saturates)")
         text += (", the published curve of a commercial fluid (dynamics/film/yield_stress.py "
-                 "names its source)." if stress.name == "MRF-132DG" else ".")
-    else:
-        text = (f"**Fluid:** yield-stress law {damper['yield_stress'].get('name')!r} "
-                f"({damper['yield_stress'].get('kind')}, a law of the user's).")
+                 "names its source)." if law["name"] == "MRF-132DG" else ".")
+    else:                                  # a user's law (mrcal.plugins): its recorded values
+        text = (f"**Fluid:** yield-stress law {law.get('name', law.get('kind'))} (a plug-in: "
+                f"{half / 1e3:.3g} kPa at 0.5 T).")
     text += f" Plastic viscosity {damper['viscosity_Pa_s']:.3g} Pa s."
-    law = law_of_summary((summary or {}).get("law"))
-    if law and stress is not None:
-        c = damper["clearance_m"]
-        levels = scenario["current_levels"]
-        stresses = [f"{float(stress.tau_y(law.B(c, i))):.3g} Pa at {i:g} A"
-                    for i in (levels["low_A"], levels["high_A"])]
-        text += (f" At the concentric film (c = {1e3 * c:g} mm) the law of the run-up gives a "
-                 f"yield stress of {' and '.join(stresses)}.")
-    return text
+    film = fluid["concentric_film"]
+    stresses = [f"{tau:.3g} Pa at {i:g} A"
+                for i, tau in zip(film["current_A"], film["yield_stress_Pa"])]
+    return text + (f" At the concentric film (c = {1e3 * damper['clearance_m']:g} mm) the law "
+                   f"of the run-up gives a yield stress of {' and '.join(stresses)}.")
 
 
 def _quadratic_fluid(k_tau):
@@ -401,7 +373,7 @@ def _caveat_blocks(out, study, scenario):
     assumed = assumed_rows(study)
     return [Heading("Caveats", 2, "caveats"),
             Paragraph(saturation_caveat(calibration, study)),
-            Paragraph(fluid_caveat(scenario, summary)),
+            Paragraph(fluid_caveat(scenario)),
             Heading("Criteria of the findings", 3, "criteria"),
             Table(("finding", "criterion"), criteria_rows(summary)),
             Heading("Assumed values", 3, "assumed"),
