@@ -6,29 +6,43 @@ extension points are the Protocols of :mod:`dynamics.protocols`; :class:`dynamic
 holds the named choices a configuration selects (docs/extending.md).
 """
 
-from dynamics import defaults
-from dynamics.rotor.campbell import campbell, locked_campbell
-from dynamics.film.damper import ShortMRDamper
-from dynamics.errors import DynamicsError, FilmContactError
-from dynamics.example import damper_example, rotor_example
-from dynamics.rotor.integrate import IntegratorSettings, integrate
-from dynamics.film.law import InductionLaw, PaperLaw, TabulatedLaw
-from dynamics.film.linear_damper import LinearDamper
-from dynamics.film.rheology import RHEOLOGIES, BilinearBingham, Bingham, rheology
-from dynamics.protocols import (CompiledLaw, CurrentProfile, InductionModel, Rheology,
-                                SpeedProfile, YieldStressLaw)
-from dynamics.registry import Registry
-from dynamics.rotor.profiles import (ConstantCurrent, ConstantSpeed, CurrentVsSpeed, CurrentVsTime,
-                               SineRamp, SpeedTable)
-from dynamics.rotor.rigid import RigidRotor
-from dynamics.rotor.runup import RunUp
+import importlib
 
-__all__ = [
-    "BilinearBingham", "Bingham", "RHEOLOGIES", "defaults", "rheology", "ConstantCurrent", "ConstantSpeed", "CurrentVsSpeed", "CurrentVsTime", "DynamicsError",
-    "FilmContactError", "InductionLaw", "IntegratorSettings", "LinearDamper", "PaperLaw", "RigidRotor",
-    "RunUp", "ShortMRDamper", "SineRamp", "SpeedTable", "TabulatedLaw", "campbell", "damper_example",
-    "integrate", "locked_campbell", "rotor_example",
+# public name -> the module that defines it: imported on first use, so that a light user of the
+# package (a registry, the errors, a command's --help) does not load numba and scipy
+_EXPORTS = {
+    "defaults": None, "campbell": "dynamics.rotor.campbell",
+    "locked_campbell": "dynamics.rotor.campbell", "ShortMRDamper": "dynamics.film.damper",
+    "DynamicsError": "dynamics.errors", "FilmContactError": "dynamics.errors",
+    "damper_example": "dynamics.example", "rotor_example": "dynamics.example",
+    "IntegratorSettings": "dynamics.rotor.integrate", "integrate": "dynamics.rotor.integrate",
+    "InductionLaw": "dynamics.film.law", "PaperLaw": "dynamics.film.law",
+    "TabulatedLaw": "dynamics.film.law", "LinearDamper": "dynamics.film.linear_damper",
+    "RHEOLOGIES": "dynamics.film.rheology", "BilinearBingham": "dynamics.film.rheology",
+    "Bingham": "dynamics.film.rheology", "rheology": "dynamics.film.rheology",
     # the contracts of the extension points and the registry of a configuration choice
-    "CompiledLaw", "CurrentProfile", "InductionModel", "Registry", "Rheology", "SpeedProfile",
-    "YieldStressLaw",
-]
+    **{name: "dynamics.protocols" for name in ("CompiledLaw", "CurrentProfile",
+                                               "InductionModel", "Rheology", "SpeedProfile",
+                                               "YieldStressLaw")},
+    "Registry": "dynamics.registry",
+    **{name: "dynamics.rotor.profiles" for name in ("ConstantCurrent", "ConstantSpeed",
+                                                    "CurrentVsSpeed", "CurrentVsTime",
+                                                    "SineRamp", "SpeedTable")},
+    "RigidRotor": "dynamics.rotor.rigid", "RunUp": "dynamics.rotor.runup",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name, "")
+    if module == "":
+        raise AttributeError(f"module 'dynamics' has no attribute {name!r}")
+    value = importlib.import_module(f"dynamics.{name}" if module is None else module)
+    value = value if module is None else getattr(value, name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted({*globals(), *__all__})

@@ -172,7 +172,11 @@ def test_the_study_commands_help_imports_no_stage_and_no_numerics(command):
     loaded = set(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                                 check=True, cwd=ROOT).stdout.split())
     assert f"mrcal.studies.{command}_command" in loaded
-    heavy = {m for m in loaded if m.split(".")[0] in ("numpy", "dynamics", "fem", "geometry")
+    # the executors' registry (dynamics.registry, standard library only, as its errors) names
+    # the --executor choices; the package's own __init__ imports nothing until asked
+    light = {"dynamics", "dynamics.registry", "dynamics.errors"}
+    heavy = {m for m in loaded - light
+             if m.split(".")[0] in ("numpy", "dynamics", "fem", "geometry")
              or m.startswith(("mrcal.stages.", "mrcal.studies.runner", "mrcal.config"))}
     assert not heavy, sorted(heavy)
 

@@ -6,6 +6,7 @@ the ``doc`` of the key. ``validate`` builds the rotor, the damper, the profiles 
 settings, so every cross-field check runs before a run-up starts.
 """
 
+import dataclasses
 import logging
 
 import numpy as np
