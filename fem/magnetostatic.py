@@ -30,6 +30,7 @@ from fem.induction import element_mean_induction, film_means, peak_induction
 from fem.linear_solver import factorized_solve
 from fem.materials import (current_density, energy_density, material_groups, region_materials,
                            reluctivity)
+from fem.memory import keep_freed_memory
 from fem.mesh import (FAR, basis_of, far_facets, interpolate, named, p2_basis, p2_dof_count,
                       p2_dofs, p2_numbering, restricted, topology)
 from fem.newton import NewtonSettings, solve_nonlinear
@@ -161,6 +162,7 @@ class MagnetostaticProblem:
     def __init__(self, tagged_mesh, materials, density_per_ampere, formulation=None,
                  solver=factorized_solve, system=None, signs=None, newton=None, position=None,
                  tangents=None):
+        keep_freed_memory()  # the assembly's large temporaries reuse mapped pages (fem.memory)
         self.tangents = tangents
         self.formulation = formulation or Planar()
         self.newton = newton or NewtonSettings()
