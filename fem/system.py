@@ -34,16 +34,29 @@ from fem.ordering import nested_dissection
 
 
 def entry_indices(element_unknowns):
-    """Row and column of each COO entry (entry [j, i, e] is row i, column j of element e).
+    """Row and column of each COO entry, in the order of ``element_major`` (the entries of one
+    column of one element together: entry [j, i, e] is row i, column j of element e).
 
     Parameters
     ----------
     element_unknowns : ndarray of int32, shape (n_local, n_elements)
         Unknown of each local dof of each element.
     """
-    shape = (element_unknowns.shape[0],) + element_unknowns.shape
-    return (np.broadcast_to(element_unknowns[None], shape).ravel(),
-            np.broadcast_to(element_unknowns[:, None], shape).ravel())
+    shape = element_unknowns.shape + element_unknowns.shape[:1]  # (j, e, i)
+    return (np.broadcast_to(element_unknowns.T[None], shape).ravel(),
+            np.broadcast_to(element_unknowns[:, :, None], shape).ravel())
+
+
+def element_major(elemental):
+    """The COO data [j, i, e] (n_local, n_local, n_elements) in the order [j, e, i], flat.
+
+    scipy's COO -> CSC conversion is a counting sort by column: in scikit-fem's order [j, i, e]
+    each of the 36 passes over the elements writes one entry into every column, each into
+    another cache line; with the 6 entries of a column of an element together they fill one.
+    Measured at 800k unknowns (CPU time, the machine loaded): the conversion alone 0.26 s ->
+    0.19 s for a 0.015 s copy; the whole first matrix, sorted and summed, 0.39 s -> 0.365 s.
+    """
+    return np.ascontiguousarray(elemental.transpose(0, 2, 1)).ravel()
 
 
 def drop_last(matrix):
@@ -70,8 +83,9 @@ def summation_map(element_unknowns, n):
     Returns
     -------
     order : ndarray of intp
-        The COO entries (entry [j, i, e] is row i, column j of element e) off the dropped
-        dofs, in scipy's order: by column, by row, duplicates as its sort leaves them.
+        The COO entries (their index in the flat data [j, i, e], entry [j, i, e] being row i,
+        column j of element e) off the dropped dofs, in scipy's order: by column, by row,
+        duplicates as its sort leaves them (from the data in ``element_major`` order).
     slot : ndarray of intp, same shape, non-decreasing
         Index in the CSC data where each of them is summed.
     indices, indptr : ndarray of int32
@@ -84,7 +98,9 @@ def summation_map(element_unknowns, n):
     ``np.bincount(slot, data[order])`` adds in that order from 0: the same matrix to the bit.
     """
     rows, cols = entry_indices(element_unknowns)
-    coo = coo_matrix((np.arange(rows.size), (rows, cols)), shape=(n + 1, n + 1))
+    n_local = element_unknowns.shape[0]
+    entries = element_major(np.arange(rows.size).reshape(n_local, n_local, -1))
+    coo = coo_matrix((entries, (rows, cols)), shape=(n + 1, n + 1))
     coo.has_canonical_format = True  # keep the duplicates: their entry numbers are the map
     grouped = coo.tocsc()
     grouped.has_sorted_indices = False
@@ -168,7 +184,7 @@ class InteriorSystem:
         n = self.size
         self._summed += 1
         if self._summed == 1:  # a single matrix: scipy's summation is cheaper than the map
-            summed = csc_matrix((elemental.ravel(), entry_indices(self._element_unknowns)),
+            summed = csc_matrix((element_major(elemental), entry_indices(self._element_unknowns)),
                                 shape=(n + 1, n + 1))
             matrix = drop_last(summed)
         else:
