@@ -16,14 +16,26 @@ In the plane B = curl A_z = (dA/dy, -dA/dx), so B . curl u = grad A . grad u and
 |B|^2 = |grad A|^2: the forms read as the Laplacian weighted by nu.
 """
 
+import numpy as np
 from skfem import BilinearForm, Functional, LinearForm
 from skfem.helpers import grad
+
+
+def plain(field):
+    """A field of ``w`` (a DiscreteField, an ndarray subclass) as a plain ndarray view.
+
+    Arithmetic with a subclass operand goes through the subclass' ufunc wrapping and numpy
+    then allocates every temporary anew instead of reusing it in place; on plain arrays the
+    36 P2 entries of the stiffness take 0.175 s of CPU instead of 0.23 s at 800k unknowns
+    (the same operations in the same order: the same bits).
+    """
+    return np.asarray(field)
 
 
 def stiffness(u, v, w):
     """int nu grad u . grad v: the system matrix of linear materials, 1/H."""
     gu, gv = grad(u), grad(v)  # the dot product written out: helpers.dot's einsum is slower
-    return w.nu * (gu[0] * gv[0] + gu[1] * gv[1])
+    return plain(w.nu) * (gu[0] * gv[0] + gu[1] * gv[1])
 
 
 def tangent(u, v, w):
@@ -34,8 +46,8 @@ def tangent(u, v, w):
     gu, gv = grad(u), grad(v)
     # written symmetric in u and v (IEEE + and * commute): the element matrices are exactly
     # symmetric, as fem.system sums all their entries
-    return (w.n00 * (gu[0] * gv[0]) + w.n11 * (gu[1] * gv[1])
-            + w.n01 * (gu[0] * gv[1] + gu[1] * gv[0]))
+    return (plain(w.n00) * (gu[0] * gv[0]) + plain(w.n11) * (gu[1] * gv[1])
+            + plain(w.n01) * (gu[0] * gv[1] + gu[1] * gv[0]))
 
 
 def tangent_reluctivity(nu, dnu, grad_a):
@@ -48,7 +60,7 @@ def tangent_reluctivity(nu, dnu, grad_a):
 def internal(v, w):
     """int nu grad A . grad v, A: Newton's residual is internal - source."""
     ga, gv = grad(w.a), grad(v)
-    return w.nu * (ga[0] * gv[0] + ga[1] * gv[1])
+    return plain(w.nu) * (ga[0] * gv[0] + ga[1] * gv[1])
 
 
 def source(v, w):
