@@ -41,6 +41,7 @@ import contextlib
 import json
 import os
 import pathlib
+import resource
 import subprocess
 import sys
 import tarfile
@@ -203,19 +204,22 @@ def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat):
 
 
 def assembly_stages(tagged_mesh, materials, density_per_ampere):
-    """Wall time of each stage of mrcal's set-up from the tagged mesh, s (one pass, in order):
-    the pieces MagnetostaticProblem and its InteriorSystem run, then two more matrices (the
-    summation map, and a matrix through the kept map)."""
+    """Wall, CPU and kernel time of each stage of mrcal's set-up from the tagged mesh, s (one
+    pass, in order): the pieces MagnetostaticProblem and its InteriorSystem run, then two more
+    matrices (the summation map, and a matrix through the kept map). CPU time counts all
+    threads; kernel time (``sys``) is mostly page faults of fresh memory (fem.memory)."""
     from fem.formulation import Planar
     from fem.materials import material_groups, region_materials, reluctivity
+    from fem.memory import keep_freed_memory
     from fem.mesh import FAR, basis_of, far_facets, named, p2_numbering, topology
     from fem.system import InteriorSystem
 
-    forms, times, clock = Planar(), {}, [time.perf_counter()]
+    keep_freed_memory()  # as MagnetostaticProblem does
+    forms, times, clock = Planar(), {}, [process_clock()]
 
     def done(stage):
-        clock.append(time.perf_counter())
-        times[stage] = clock[-1] - clock[-2]
+        clock.append(process_clock())
+        times[stage] = tuple(b - a for a, b in zip(clock[-2], clock[-1]))
 
     mesh = topology(tagged_mesh)
     done("MeshTri")
@@ -246,21 +250,30 @@ def assembly_stages(tagged_mesh, materials, density_per_ampere):
     return times
 
 
+def process_clock():
+    """(wall, CPU of all threads, kernel) times of this process so far, s."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return (time.perf_counter(), usage.ru_utime + usage.ru_stime, usage.ru_stime)
+
+
 def print_stages(unknowns, materials, repeat):
-    """Best-of-``repeat`` stage times of mrcal's set-up and their shares of one linear matrix."""
+    """Best-of-``repeat`` stage times of mrcal's set-up and their shares of one linear matrix
+    (wall; CPU and kernel time of the same pass)."""
     section = section_example(EXTREME)
     mesh = mesh_section(section, MeshSpacing(resolution=resolution_for(unknowns, section)))
     runs = [assembly_stages(mesh, materials, section.current_density_per_ampere)
             for _ in range(repeat)]
-    best = {stage: min(run[stage] for run in runs) for stage in runs[0]}
+    best = {stage: min(runs, key=lambda run: run[stage][0])[stage] for stage in runs[0]}
     repeated = {"second matrix (+ the map, once)", "later matrix (kept map)"}
-    single = sum(t for stage, t in best.items() if stage not in repeated)
+    single = [sum(t[k] for stage, t in best.items() if stage not in repeated) for k in range(3)]
     print(f"mrcal set-up by stage at about {unknowns:.0f} unknowns (best of {repeat}; load "
-          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
-    for stage, t in best.items():
-        share = "" if stage in repeated else f"{100 * t / single:4.0f} %"
-        print(f"   {stage:34s} {t:7.3f} s {share}")
-    print(f"   {'one linear matrix and load':34s} {single:7.3f} s")
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores): wall, CPU (all threads), "
+          f"kernel")
+    for stage, (wall, cpu, kernel) in best.items():
+        share = "" if stage in repeated else f"{100 * wall / single[0]:4.0f} %"
+        print(f"   {stage:34s} {wall:7.3f} s {share:6s} cpu {cpu:6.3f} s  sys {kernel:6.3f} s")
+    print(f"   {'one linear matrix and load':34s} {single[0]:7.3f} s        cpu {single[1]:6.3f}"
+          f" s  sys {single[2]:6.3f} s")
 
 
 def ordering_time(tagged_mesh, repeat):
