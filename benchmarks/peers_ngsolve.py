@@ -18,6 +18,9 @@ boundary. NGSolve runs on 1 thread (``--ngsolve-threads N`` opens its TaskManage
 without it do nothing) with its sparse Cholesky factorisation; mrcal with its default solver
 (fem.linear_solver), its element matrices on fem.forms.ASSEMBLY_THREADS threads, its BLAS on 1.
 The hand path runs in a subprocess with its own packages but this file's timing functions.
+All three run with glibc keeping freed memory (fem.memory, which mrcal sets when it builds a
+problem): NGSolve from its first assembly on, the hand path through glibc's environment
+variables.
 
 For each size it prints, measured in one run, like with like:
   * assembly: each code from its raw triangles to the interior matrix and load. mrcal from the
@@ -57,6 +60,7 @@ from bench_fem import best_of  # noqa: E402  -- the one timing helper of the ben
 from fem import MagnetostaticProblem, Materials, current_density  # noqa: E402
 from fem.magnetostatic import p2_basis  # noqa: E402
 from fem.materials import MU0  # noqa: E402
+from fem.memory import KEPT_BYTES, keep_freed_memory  # noqa: E402
 from fem.ordering import nested_dissection  # noqa: E402
 from geometry import MeshSpacing, mesh_section, section_example  # noqa: E402
 from geometry.regions import FILM_NAME, FILM_OUTWARD, MATERIAL, NAMES  # noqa: E402
@@ -210,7 +214,6 @@ def assembly_stages(tagged_mesh, materials, density_per_ampere):
     threads; kernel time (``sys``) is mostly page faults of fresh memory (fem.memory)."""
     from fem.formulation import Planar
     from fem.materials import material_groups, region_materials, reluctivity
-    from fem.memory import keep_freed_memory
     from fem.mesh import FAR, basis_of, far_facets, named, p2_numbering, topology
     from fem.system import InteriorSystem
 
@@ -382,7 +385,9 @@ def checked_out(revision):
 
 def run_hand_path(folder, resolution, repeat):
     """The earlier mrcal in ``folder`` on the mesh of ``resolution``: its times and film means."""
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder}
+    kept = str(KEPT_BYTES)  # the allocator of this process (fem.memory), by glibc's variables
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder,
+           "MALLOC_MMAP_THRESHOLD_": kept, "MALLOC_TRIM_THRESHOLD_": kept}
     here = str(pathlib.Path(__file__).resolve().parent)
     out = subprocess.run([sys.executable, "-c", HAND_DRIVER, folder, repr(float(resolution)),
                           str(repeat), here], check=True, capture_output=True, text=True, env=env)
@@ -423,6 +428,7 @@ def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3, hand_p
     from fem.forms import ASSEMBLY_THREADS
 
     ngsolve.SetNumThreads(ngsolve_threads)
+    keep_freed_memory()  # NGSolve's assemblies under the allocator settings of mrcal's too
     materials = materials or Materials()
     print(f"mrcal (scikit-fem, assembly on {ASSEMBLY_THREADS} threads) against NGSolve "
           f"{ngsolve.__version__} ({ngsolve_threads} thread(s), P2, sparse Cholesky), default "

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from skfem import Basis, CellBasis, DiscreteField, Dofs, ElementTriP2, MeshTri
+from skfem.mapping import MappingAffine
 
 from geometry.errors import GeometryError
 
@@ -56,9 +57,33 @@ def far_facets(mesh, far_boundary):
 
 
 def topology(tagged_mesh):
-    """The plain MeshTri of a tagged mesh (vertices of each triangle sorted)."""
+    """The plain MeshTri of a tagged mesh (vertices of each triangle sorted).
+
+    The triangles are sorted here, once, what ``sort_t=True`` would do: the mesh keeps that
+    flag, and ``with_subdomains`` and ``with_boundaries`` (``named``) would sort them again
+    (12 ms each at 800k unknowns).
+    """
     return MeshTri(np.ascontiguousarray(tagged_mesh.points, dtype=float),
-                   np.ascontiguousarray(tagged_mesh.triangles), sort_t=True)
+                   np.sort(tagged_mesh.triangles, axis=0), sort_t=False)
+
+
+class KeptInverseMapping(MappingAffine):
+    """scikit-fem's affine mapping, its inverse Jacobian at the basis' quadrature points
+    computed once.
+
+    A ``Basis`` asks for ``invDF`` once per shape function, and each call broadcasts the
+    (2, 2, n_elements) inverses to every quadrature point anew: 6 arrays of 38 MB at 800k
+    unknowns for P2, 0.064 s of the basis' 0.19 s of CPU spent in scikit-fem. The array
+    returned is the same for the same points (the basis only reads it).
+    """
+
+    def invDF(self, X, tind=None):
+        if tind is not None and self.tind is None:  # a subset of elements: not kept
+            return super().invDF(X, tind)
+        kept = getattr(self, "_kept_invDF", None)
+        if kept is None or kept[0] is not X:
+            kept = self._kept_invDF = (X, super().invDF(X, tind))
+        return kept[1]
 
 
 def p2_numbering(mesh):
@@ -104,7 +129,8 @@ def basis_of(mesh, dofs=None, intorder=QUADRATURE_ORDER):
     """The P2 basis of a scikit-fem mesh; ``dofs`` (a Dofs of the same topology) is reused.
 
     Its gradients are stored element-fastest (``element_fastest``)."""
-    return element_fastest(Basis(mesh, ElementTriP2(), intorder=intorder, dofs=dofs))
+    return element_fastest(Basis(mesh, ElementTriP2(), mapping=KeptInverseMapping(mesh),
+                                 intorder=intorder, dofs=dofs))
 
 
 def restricted(basis, elements):
