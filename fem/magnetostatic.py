@@ -9,14 +9,18 @@ scikit-fem objects stay inside this package. When every material is linear, ``so
 solves once and scales (exact); otherwise each current is solved by Newton's method
 (fem.newton).
 
-Where the set-up time goes (fresh mesh of 800k unknowns, one linear matrix and load, 1.37 s,
-best of 2 at a load of 2.6 on the 2-core machine; benchmarks/peers_ngsolve.py --stages): the
-first COO -> CSC summation 27 % (fem.system), scikit-fem's facets and ``Dofs`` 20 %
-(``np.unique(axis=1)``; a kept system lends its ``Dofs`` to later meshes of the topology, which
-then build no facets), ``BilinearForm.elemental`` 19 % (with the gradients element-fastest,
-fem.mesh.element_fastest, mostly scikit-fem's own COO rows, columns and data copies), the
-``Basis`` 19 % (its einsums, and the one layout copy), the nested-dissection ordering and the
-system 7 %, the load, regions and reluctivity the rest. The shares at 200k are the same.
+Where the set-up time goes (fresh mesh of 800k unknowns, one linear matrix and load, CPU time
+of a repeated pass on the 2-core machine loaded by other work, benchmarks/peers_ngsolve.py
+--stages; about 1.25 s in all, against 0.95 s for NGSolve's whole assembly of the same system):
+the first COO -> CSC summation 0.39 s (fem.system: scipy's counting sort, its sort of each
+column, the Dirichlet row dropped), ``BilinearForm.elemental`` 0.3 s on two threads (0.175 s of
+it the arithmetic of the 36 entries, fem.forms; the rest scikit-fem's COO rows, columns and data
+copies and the first call's default fields x and h), scikit-fem's facets and ``Dofs`` 0.26 s
+(its ``np.unique(axis=1)``; a kept system lends its ``Dofs`` to later meshes of the topology,
+which then build no facets), the ``Basis`` 0.15 s (its einsums, with the inverse Jacobian kept,
+fem.mesh, and the one layout copy), the nested-dissection ordering and the system 0.11 s, the
+load, regions and reluctivity the rest. Page faults of fresh memory added another 0.7-1.0 s of
+kernel time to every repetition until fem.memory kept freed memory for reuse.
 """
 
 from dataclasses import dataclass, replace

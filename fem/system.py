@@ -16,7 +16,9 @@ Measured at a load of 2.6 on the 2-core machine (benchmarks/peers_ngsolve.py --s
 200k unknowns the first matrix 0.083 s (the former 21-entry summation plus L + L^T: 0.34 s in
 a louder hour), the second with the map 0.22 s, each later one 0.025 s; at 800k 0.37 s, 0.77 s
 and 0.11 s. The map therefore waits for the second matrix: a single linear solve never
-builds it.
+builds it. At 800k the first matrix is 0.39 s of CPU time: scipy's counting sort by column
+0.19 s (with the COO entries in ``element_major`` order), its sort of each column by row 0.1 s,
+the summation, the dropped row and column and ``eliminate_zeros`` the rest.
 
 This does what ``skfem.condense`` does (drop the rows and columns of the Dirichlet dofs, whose
 value is 0) in the summation itself: ``condense`` after ``COOData.tocsr`` costs 0.05 s more per
