@@ -73,12 +73,13 @@ class KeptInverseMapping(MappingAffine):
 
     A ``Basis`` asks for ``invDF`` once per shape function, and each call broadcasts the
     (2, 2, n_elements) inverses to every quadrature point anew: 6 arrays of 38 MB at 800k
-    unknowns for P2, 0.064 s of the basis' 0.19 s of CPU spent in scikit-fem. The array
-    returned is the same for the same points (the basis only reads it).
+    unknowns for P2; kept, the basis takes 0.143 s of CPU instead of 0.170 s for scikit-fem's
+    plain ``Basis`` (which has no layout copy, fem.mesh.element_fastest). The array returned
+    is the same object for the same points: the basis only reads it.
     """
 
     def invDF(self, X, tind=None):
-        if tind is not None and self.tind is None:  # a subset of elements: not kept
+        if tind is not None:  # a subset of the elements (a restricted basis): not kept
             return super().invDF(X, tind)
         kept = getattr(self, "_kept_invDF", None)
         if kept is None or kept[0] is not X:
