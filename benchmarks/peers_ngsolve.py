@@ -29,11 +29,15 @@ For each size it prints, measured in one run, like with like:
     counted, and is redone before each timing so that no topology built by an earlier wrap is
     reused): ``ngsolve.Mesh`` (its edges), the H1 space, BilinearForm / LinearForm assembly. mrcal's
     nested-dissection ordering is inside its assembly (its time is printed), NGSolve's
-    minimum-degree ordering inside its factorisation;
+    minimum-degree ordering inside its factorisation; and the CPU time of the same
+    assemblies (all threads), a check of the wall ratio when other work loads the machine;
   * solve: factorisation and solve, each; B at the quadrature points is computed after, untimed,
     for both (mrcal's FieldSolution, NGSolve's film means);
   * assembly + solve, and the ratios mrcal / NGSolve (targets of issue 19: assembly <= 1.5x,
-    assembly + solve <= 1.2x, at 200k and 800k unknowns);
+    assembly + solve <= 1.2x, at 200k and 800k unknowns). The targets are read on the wall
+    times against NGSolve as it runs by default, sequentially (without a TaskManager it uses
+    1 thread whatever SetNumThreads says), on the same 2-core machine as mrcal, whose element
+    matrices use both cores; ``--ngsolve-threads 2`` gives NGSolve both cores too;
   * the film means of |B| of both, and their largest relative difference: both integrate with
     the same 3-point rule on the same P2 space, so they differ by round-off of the two solvers
     (at most about 1e-8 expected: the steel/air reluctivity contrast of 2000 conditions both).
@@ -144,9 +148,10 @@ def ngsolve_assembly(netgen, nu, j):
     return space, stiffness, load
 
 
-def ngsolve_solve(tagged_mesh, nu, j, repeat):
+def ngsolve_solve(tagged_mesh, nu, j, repeat, cpu=None):
     """NGSolve's assembly (best of ``repeat``, each from a fresh export) and sparse-Cholesky
-    solve (its own fill-reducing ordering inside the factorisation).
+    solve (its own fill-reducing ordering inside the factorisation); the CPU time of each
+    assembly is appended to the list ``cpu`` if given (``with_cpu``).
 
     Returns (A as a GridFunction, assembly s, factorisation s, solve s).
     """
@@ -156,7 +161,7 @@ def ngsolve_solve(tagged_mesh, nu, j, repeat):
     for _ in range(repeat):  # a fresh netgen mesh each time: no topology of an earlier wrap
         netgen = netgen_mesh(tagged_mesh)[0]
         start = time.perf_counter()
-        space, stiffness, load = ngsolve_assembly(netgen, nu, j)
+        space, stiffness, load = with_cpu(lambda: ngsolve_assembly(netgen, nu, j), cpu)()
         times.append(time.perf_counter() - start)
     t_assembly = min(times)
     start = time.perf_counter()
@@ -190,14 +195,15 @@ def mrcal_assembly(tagged_mesh, materials, density_per_ampere):
     return problem, system.matrix(problem._linear_stiffness), system.restrict(problem.load(1.0))
 
 
-def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat):
-    """mrcal's assembly (best of ``repeat``) and solve: (field, assembly s, factor s, solve s).
+def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat, cpu=None):
+    """mrcal's assembly (best of ``repeat``) and solve: (field, assembly s, factor s, solve s);
+    the CPU time of each assembly is appended to the list ``cpu`` if given.
 
     As NGSolve's, the solve is the factorisation and the substitutions; B at the quadrature
     points (FieldSolution) is computed after, untimed.
     """
-    t_assembly, (problem, matrix, load) = best_of(repeat, lambda: mrcal_assembly(
-        tagged_mesh, materials, density_per_ampere))
+    t_assembly, (problem, matrix, load) = best_of(repeat, with_cpu(lambda: mrcal_assembly(
+        tagged_mesh, materials, density_per_ampere), cpu))
     start = time.perf_counter()
     solve = problem.solver(matrix, problem.system.ordered)
     factored = time.perf_counter()
@@ -251,6 +257,18 @@ def assembly_stages(tagged_mesh, materials, density_per_ampere):
     system.matrix(elemental)
     done("later matrix (kept map)")
     return times
+
+
+def with_cpu(function, cpu):
+    """``function`` that appends its CPU time (all threads, s) to the list ``cpu`` at each
+    call (``cpu`` None: nothing is recorded)."""
+    def timed():
+        start = process_clock()[1]
+        result = function()
+        if cpu is not None:
+            cpu.append(process_clock()[1] - start)
+        return result
+    return timed
 
 
 def process_clock():
@@ -310,10 +328,12 @@ def compare_at(unknowns, materials, repeat, hand_path=None):
     t_export = time.perf_counter() - start
     import ngsolve
     ng_mesh = ngsolve.Mesh(netgen)
+    ng_cpu, our_cpu = [], []
     a, ng_assembly, ng_factor, ng_solve = ngsolve_solve(mesh, *region_coefficients(
-        ng_mesh, mesh, materials, density), repeat)
+        ng_mesh, mesh, materials, density), repeat, ng_cpu)
     ng_mesh = a.space.mesh
-    field, our_assembly, our_factor, our_solve = mrcal_solve(mesh, materials, density, repeat)
+    field, our_assembly, our_factor, our_solve = mrcal_solve(mesh, materials, density, repeat,
+                                                             our_cpu)
     t_order = ordering_time(mesh, repeat)
     ours, theirs = field.film_means(), ngsolve_film_means(a, ng_mesh, order, mesh)
     difference = max(abs(ours[t][0] - theirs[t]) / theirs[t] for t in FILM_OUTWARD)
@@ -324,6 +344,9 @@ def compare_at(unknowns, materials, repeat, hand_path=None):
           f"matrix and load): mrcal {our_assembly:.3f} s | NGSolve {ng_assembly:.3f} s | ratio "
           f"{our_assembly / ng_assembly:.2f}x (target <= 1.5x); mrcal's includes its "
           f"nested-dissection ordering, {t_order:.3f} s, NGSolve orders in its factorisation")
+    print(f"   CPU time of the same assemblies (all threads, least of {repeat}; less sensitive to "
+          f"other work on the machine): mrcal {min(our_cpu):.3f} s | NGSolve {min(ng_cpu):.3f} "
+          f"s | ratio {min(our_cpu) / min(ng_cpu):.2f}x")
     print(f"   factorisation: mrcal {our_factor:.3f} s | NGSolve {ng_factor:.3f} s; solve: mrcal "
           f"{our_solve * 1e3:.0f} ms | NGSolve {ng_solve * 1e3:.0f} ms")
     print(f"   assembly + solve: mrcal {our_total:.3f} s | NGSolve {ng_total:.3f} s | ratio "
