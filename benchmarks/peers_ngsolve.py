@@ -64,7 +64,6 @@ from bench_fem import best_of  # noqa: E402  -- the one timing helper of the ben
 from fem import MagnetostaticProblem, Materials, current_density  # noqa: E402
 from fem.magnetostatic import p2_basis  # noqa: E402
 from fem.materials import MU0  # noqa: E402
-from fem.memory import KEPT_BYTES, keep_freed_memory  # noqa: E402
 from fem.ordering import nested_dissection  # noqa: E402
 from geometry import MeshSpacing, mesh_section, section_example  # noqa: E402
 from geometry.regions import FILM_NAME, FILM_OUTWARD, MATERIAL, NAMES  # noqa: E402
@@ -220,6 +219,7 @@ def assembly_stages(tagged_mesh, materials, density_per_ampere):
     threads; kernel time (``sys``) is mostly page faults of fresh memory (fem.memory)."""
     from fem.formulation import Planar
     from fem.materials import material_groups, region_materials, reluctivity
+    from fem.memory import keep_freed_memory
     from fem.mesh import FAR, basis_of, far_facets, named, p2_numbering, topology
     from fem.system import InteriorSystem
 
@@ -408,7 +408,9 @@ def checked_out(revision):
 
 def run_hand_path(folder, resolution, repeat):
     """The earlier mrcal in ``folder`` on the mesh of ``resolution``: its times and film means."""
-    kept = str(KEPT_BYTES)  # the allocator of this process (fem.memory), by glibc's variables
+    from fem.memory import KEPT_BYTES  # here: the driver imports this file with an older fem
+
+    kept = str(KEPT_BYTES)  # the allocator settings of this process, by glibc's variables
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder,
            "MALLOC_MMAP_THRESHOLD_": kept, "MALLOC_TRIM_THRESHOLD_": kept}
     here = str(pathlib.Path(__file__).resolve().parent)
@@ -449,6 +451,7 @@ def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3, hand_p
               "(pip install 'mrcal-sfd[bench]')")
         return None
     from fem.forms import ASSEMBLY_THREADS
+    from fem.memory import keep_freed_memory
 
     ngsolve.SetNumThreads(ngsolve_threads)
     keep_freed_memory()  # NGSolve's assemblies under the allocator settings of mrcal's too
