@@ -8,7 +8,7 @@ import pytest
 
 from fem.memory import keep_freed_memory
 
-SIZE = 200 * 2**20 // 8  # float64 entries of 200 MB: an 800k-unknown assembly's COO data
+SIZE = 200 * 2**20 // 8  # float64 entries of 200 MB (an 800k assembly's COO data: 115 MB)
 
 
 def page_faults_of_a_fresh_array():
