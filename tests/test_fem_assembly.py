@@ -15,7 +15,7 @@ from skfem import Basis, BilinearForm, ElementTriP2, LinearForm, MeshTri, conden
 from skfem.helpers import dot, grad
 
 from fem import MU0, MagnetostaticProblem, Materials
-from fem.mesh import FAR, interpolate, p2_dof_count, skfem_mesh
+from fem.mesh import FAR, basis_of, interpolate, p2_dof_count, restricted, skfem_mesh
 from fem.ordering import lattice_indices, nested_dissection
 from fem.system import InteriorSystem
 from geometry import MeshSpacing, mesh_section, section_example
@@ -187,6 +187,22 @@ def test_the_element_fastest_basis_keeps_scikit_fems_element_matrices(section_me
     plain = Basis(problem.basis.mesh, ElementTriP2(), intorder=2)
     ref = weighted_laplacian.elemental(plain, nu=np.ascontiguousarray(nu)).data
     assert np.allclose(ours.ravel(), ref, rtol=0, atol=1e-14 * abs(ref).max())
+
+
+def test_the_kept_inverse_jacobian_gives_scikit_fems_basis_to_the_bit(section_mesh):
+    # fem.mesh.KeptInverseMapping computes invDF once for all shape functions: the gradients
+    # of the full basis and of one restricted to some elements (which recomputes it) are
+    # those of plain scikit-fem bases, bit for bit (the same arithmetic, no round-off)
+    mesh = skfem_mesh(section_mesh)
+    ours, plain = basis_of(mesh), Basis(mesh, ElementTriP2(), intorder=2)
+    some = np.arange(0, mesh.nelements, 3)
+    part, plain_part = restricted(ours, some), Basis(mesh, ElementTriP2(), intorder=2,
+                                                      elements=some)
+    for a, b in ((ours, plain), (part, plain_part)):
+        assert np.array_equal(a.dx, b.dx)
+        for (phi,), (ref,) in zip(a.basis, b.basis):
+            assert np.array_equal(phi.grad, ref.grad)
+            assert np.array_equal(np.asarray(phi), np.asarray(ref))
 
 
 def test_lattice_check_declines_a_repeated_point():
