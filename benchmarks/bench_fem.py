@@ -47,9 +47,13 @@ EXTREME = 2.25e-3  # m: the (0.25-4.75) mm position
 
 
 def best_of(repeat, function):
-    """Smallest wall time of ``repeat`` calls (s) and the last result."""
+    """Smallest wall time of ``repeat`` calls (s) and the last result.
+
+    Each call starts with the previous call's result freed: every repetition then runs from
+    the same memory, rather than the second one holding two results at once."""
     times, result = [], None
     for _ in range(repeat):
+        result = None
         start = time.perf_counter()
         result = function()
         times.append(time.perf_counter() - start)

@@ -158,6 +158,7 @@ def ngsolve_solve(tagged_mesh, nu, j, repeat, cpu=None):
 
     times = []
     for _ in range(repeat):  # a fresh netgen mesh each time: no topology of an earlier wrap
+        space = stiffness = load = None  # the previous repetition freed, as in best_of
         netgen = netgen_mesh(tagged_mesh)[0]
         start = time.perf_counter()
         space, stiffness, load = with_cpu(lambda: ngsolve_assembly(netgen, nu, j), cpu)()
