@@ -18,6 +18,9 @@ boundary. NGSolve runs on 1 thread (``--ngsolve-threads N`` opens its TaskManage
 without it do nothing) with its sparse Cholesky factorisation; mrcal with its default solver
 (fem.linear_solver), its element matrices on fem.forms.ASSEMBLY_THREADS threads, its BLAS on 1.
 The hand path runs in a subprocess with its own packages but this file's timing functions.
+All three run with glibc keeping freed memory (fem.memory, which mrcal sets when it builds a
+problem): NGSolve from its first assembly on, the hand path through glibc's environment
+variables.
 
 For each size it prints, measured in one run, like with like:
   * assembly: each code from its raw triangles to the interior matrix and load. mrcal from the
@@ -26,11 +29,15 @@ For each size it prints, measured in one run, like with like:
     counted, and is redone before each timing so that no topology built by an earlier wrap is
     reused): ``ngsolve.Mesh`` (its edges), the H1 space, BilinearForm / LinearForm assembly. mrcal's
     nested-dissection ordering is inside its assembly (its time is printed), NGSolve's
-    minimum-degree ordering inside its factorisation;
+    minimum-degree ordering inside its factorisation; and the CPU time of the same
+    assemblies (all threads), a check of the wall ratio when other work loads the machine;
   * solve: factorisation and solve, each; B at the quadrature points is computed after, untimed,
     for both (mrcal's FieldSolution, NGSolve's film means);
   * assembly + solve, and the ratios mrcal / NGSolve (targets of issue 19: assembly <= 1.5x,
-    assembly + solve <= 1.2x, at 200k and 800k unknowns);
+    assembly + solve <= 1.2x, at 200k and 800k unknowns). The targets are read on the wall
+    times against NGSolve as it runs by default, sequentially (without a TaskManager it uses
+    1 thread whatever SetNumThreads says), on the same 2-core machine as mrcal, whose element
+    matrices use both cores; ``--ngsolve-threads 2`` gives NGSolve both cores too;
   * the film means of |B| of both, and their largest relative difference: both integrate with
     the same 3-point rule on the same P2 space, so they differ by round-off of the two solvers
     (at most about 1e-8 expected: the steel/air reluctivity contrast of 2000 conditions both).
@@ -41,6 +48,7 @@ import contextlib
 import json
 import os
 import pathlib
+import resource
 import subprocess
 import sys
 import tarfile
@@ -139,9 +147,10 @@ def ngsolve_assembly(netgen, nu, j):
     return space, stiffness, load
 
 
-def ngsolve_solve(tagged_mesh, nu, j, repeat):
+def ngsolve_solve(tagged_mesh, nu, j, repeat, cpu=None):
     """NGSolve's assembly (best of ``repeat``, each from a fresh export) and sparse-Cholesky
-    solve (its own fill-reducing ordering inside the factorisation).
+    solve (its own fill-reducing ordering inside the factorisation); the CPU time of each
+    assembly is appended to the list ``cpu`` if given (``with_cpu``).
 
     Returns (A as a GridFunction, assembly s, factorisation s, solve s).
     """
@@ -149,9 +158,10 @@ def ngsolve_solve(tagged_mesh, nu, j, repeat):
 
     times = []
     for _ in range(repeat):  # a fresh netgen mesh each time: no topology of an earlier wrap
+        space = stiffness = load = None  # the previous repetition freed, as in best_of
         netgen = netgen_mesh(tagged_mesh)[0]
         start = time.perf_counter()
-        space, stiffness, load = ngsolve_assembly(netgen, nu, j)
+        space, stiffness, load = with_cpu(lambda: ngsolve_assembly(netgen, nu, j), cpu)()
         times.append(time.perf_counter() - start)
     t_assembly = min(times)
     start = time.perf_counter()
@@ -185,14 +195,15 @@ def mrcal_assembly(tagged_mesh, materials, density_per_ampere):
     return problem, system.matrix(problem._linear_stiffness), system.restrict(problem.load(1.0))
 
 
-def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat):
-    """mrcal's assembly (best of ``repeat``) and solve: (field, assembly s, factor s, solve s).
+def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat, cpu=None):
+    """mrcal's assembly (best of ``repeat``) and solve: (field, assembly s, factor s, solve s);
+    the CPU time of each assembly is appended to the list ``cpu`` if given.
 
     As NGSolve's, the solve is the factorisation and the substitutions; B at the quadrature
     points (FieldSolution) is computed after, untimed.
     """
-    t_assembly, (problem, matrix, load) = best_of(repeat, lambda: mrcal_assembly(
-        tagged_mesh, materials, density_per_ampere))
+    t_assembly, (problem, matrix, load) = best_of(repeat, with_cpu(lambda: mrcal_assembly(
+        tagged_mesh, materials, density_per_ampere), cpu))
     start = time.perf_counter()
     solve = problem.solver(matrix, problem.system.ordered)
     factored = time.perf_counter()
@@ -203,19 +214,22 @@ def mrcal_solve(tagged_mesh, materials, density_per_ampere, repeat):
 
 
 def assembly_stages(tagged_mesh, materials, density_per_ampere):
-    """Wall time of each stage of mrcal's set-up from the tagged mesh, s (one pass, in order):
-    the pieces MagnetostaticProblem and its InteriorSystem run, then two more matrices (the
-    summation map, and a matrix through the kept map)."""
+    """Wall, CPU and kernel time of each stage of mrcal's set-up from the tagged mesh, s (one
+    pass, in order): the pieces MagnetostaticProblem and its InteriorSystem run, then two more
+    matrices (the summation map, and a matrix through the kept map). CPU time counts all
+    threads; kernel time (``sys``) is mostly page faults of fresh memory (fem.memory)."""
     from fem.formulation import Planar
     from fem.materials import material_groups, region_materials, reluctivity
+    from fem.memory import keep_freed_memory
     from fem.mesh import FAR, basis_of, far_facets, named, p2_numbering, topology
     from fem.system import InteriorSystem
 
-    forms, times, clock = Planar(), {}, [time.perf_counter()]
+    keep_freed_memory()  # as MagnetostaticProblem does
+    forms, times, clock = Planar(), {}, [process_clock()]
 
     def done(stage):
-        clock.append(time.perf_counter())
-        times[stage] = clock[-1] - clock[-2]
+        clock.append(process_clock())
+        times[stage] = tuple(b - a for a, b in zip(clock[-2], clock[-1]))
 
     mesh = topology(tagged_mesh)
     done("MeshTri")
@@ -246,21 +260,42 @@ def assembly_stages(tagged_mesh, materials, density_per_ampere):
     return times
 
 
+def with_cpu(function, cpu):
+    """``function`` that appends its CPU time (all threads, s) to the list ``cpu`` at each
+    call (``cpu`` None: nothing is recorded)."""
+    def timed():
+        start = process_clock()[1]
+        result = function()
+        if cpu is not None:
+            cpu.append(process_clock()[1] - start)
+        return result
+    return timed
+
+
+def process_clock():
+    """(wall, CPU of all threads, kernel) times of this process so far, s."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return (time.perf_counter(), usage.ru_utime + usage.ru_stime, usage.ru_stime)
+
+
 def print_stages(unknowns, materials, repeat):
-    """Best-of-``repeat`` stage times of mrcal's set-up and their shares of one linear matrix."""
+    """Best-of-``repeat`` stage times of mrcal's set-up and their shares of one linear matrix
+    (wall; CPU and kernel time of the same pass)."""
     section = section_example(EXTREME)
     mesh = mesh_section(section, MeshSpacing(resolution=resolution_for(unknowns, section)))
     runs = [assembly_stages(mesh, materials, section.current_density_per_ampere)
             for _ in range(repeat)]
-    best = {stage: min(run[stage] for run in runs) for stage in runs[0]}
+    best = {stage: min(runs, key=lambda run: run[stage][0])[stage] for stage in runs[0]}
     repeated = {"second matrix (+ the map, once)", "later matrix (kept map)"}
-    single = sum(t for stage, t in best.items() if stage not in repeated)
+    single = [sum(t[k] for stage, t in best.items() if stage not in repeated) for k in range(3)]
     print(f"mrcal set-up by stage at about {unknowns:.0f} unknowns (best of {repeat}; load "
-          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
-    for stage, t in best.items():
-        share = "" if stage in repeated else f"{100 * t / single:4.0f} %"
-        print(f"   {stage:34s} {t:7.3f} s {share}")
-    print(f"   {'one linear matrix and load':34s} {single:7.3f} s")
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores): wall, CPU (all threads), "
+          f"kernel")
+    for stage, (wall, cpu, kernel) in best.items():
+        share = "" if stage in repeated else f"{100 * wall / single[0]:4.0f} %"
+        print(f"   {stage:34s} {wall:7.3f} s {share:6s} cpu {cpu:6.3f} s  sys {kernel:6.3f} s")
+    print(f"   {'one linear matrix and load':34s} {single[0]:7.3f} s        cpu {single[1]:6.3f}"
+          f" s  sys {single[2]:6.3f} s")
 
 
 def ordering_time(tagged_mesh, repeat):
@@ -294,10 +329,12 @@ def compare_at(unknowns, materials, repeat, hand_path=None):
     t_export = time.perf_counter() - start
     import ngsolve
     ng_mesh = ngsolve.Mesh(netgen)
+    ng_cpu, our_cpu = [], []
     a, ng_assembly, ng_factor, ng_solve = ngsolve_solve(mesh, *region_coefficients(
-        ng_mesh, mesh, materials, density), repeat)
+        ng_mesh, mesh, materials, density), repeat, ng_cpu)
     ng_mesh = a.space.mesh
-    field, our_assembly, our_factor, our_solve = mrcal_solve(mesh, materials, density, repeat)
+    field, our_assembly, our_factor, our_solve = mrcal_solve(mesh, materials, density, repeat,
+                                                             our_cpu)
     t_order = ordering_time(mesh, repeat)
     ours, theirs = field.film_means(), ngsolve_film_means(a, ng_mesh, order, mesh)
     difference = max(abs(ours[t][0] - theirs[t]) / theirs[t] for t in FILM_OUTWARD)
@@ -308,6 +345,9 @@ def compare_at(unknowns, materials, repeat, hand_path=None):
           f"matrix and load): mrcal {our_assembly:.3f} s | NGSolve {ng_assembly:.3f} s | ratio "
           f"{our_assembly / ng_assembly:.2f}x (target <= 1.5x); mrcal's includes its "
           f"nested-dissection ordering, {t_order:.3f} s, NGSolve orders in its factorisation")
+    print(f"   CPU time of the same assemblies (all threads, least of {repeat}; less sensitive to "
+          f"other work on the machine): mrcal {min(our_cpu):.3f} s | NGSolve {min(ng_cpu):.3f} "
+          f"s | ratio {min(our_cpu) / min(ng_cpu):.2f}x")
     print(f"   factorisation: mrcal {our_factor:.3f} s | NGSolve {ng_factor:.3f} s; solve: mrcal "
           f"{our_solve * 1e3:.0f} ms | NGSolve {ng_solve * 1e3:.0f} ms")
     print(f"   assembly + solve: mrcal {our_total:.3f} s | NGSolve {ng_total:.3f} s | ratio "
@@ -369,7 +409,11 @@ def checked_out(revision):
 
 def run_hand_path(folder, resolution, repeat):
     """The earlier mrcal in ``folder`` on the mesh of ``resolution``: its times and film means."""
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder}
+    from fem.memory import KEPT_BYTES  # here: the driver imports this file with an older fem
+
+    kept = str(KEPT_BYTES)  # the allocator settings of this process, by glibc's variables
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "PYTHONPATH": folder,
+           "MALLOC_MMAP_THRESHOLD_": kept, "MALLOC_TRIM_THRESHOLD_": kept}
     here = str(pathlib.Path(__file__).resolve().parent)
     out = subprocess.run([sys.executable, "-c", HAND_DRIVER, folder, repr(float(resolution)),
                           str(repeat), here], check=True, capture_output=True, text=True, env=env)
@@ -408,8 +452,10 @@ def run_ngsolve_comparison(unknowns=(2e5, 8e5), materials=None, repeat=3, hand_p
               "(pip install 'mrcal-sfd[bench]')")
         return None
     from fem.forms import ASSEMBLY_THREADS
+    from fem.memory import keep_freed_memory
 
     ngsolve.SetNumThreads(ngsolve_threads)
+    keep_freed_memory()  # NGSolve's assemblies under the allocator settings of mrcal's too
     materials = materials or Materials()
     print(f"mrcal (scikit-fem, assembly on {ASSEMBLY_THREADS} threads) against NGSolve "
           f"{ngsolve.__version__} ({ngsolve_threads} thread(s), P2, sparse Cholesky), default "
