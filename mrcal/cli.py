@@ -113,6 +113,7 @@ def _configure_logging(args):
     level = logging.DEBUG if args.verbose else logging.WARNING if args.quiet else logging.INFO
     logging.basicConfig(level=level, format="mrcal: %(message)s", stream=sys.stderr, force=True)
     warn_once()  # a check run for every point of a study says each thing once
+    interrupts.silenced_after_signal()  # an interrupted command's last line is the interrupt's
     # scikit-fem logs every assembly at INFO: noise for a user unless debugging
     logging.getLogger("skfem").setLevel(logging.DEBUG if args.verbose else logging.WARNING)
     progress.set_enabled(not args.quiet and sys.stdout.isatty())
@@ -226,18 +227,23 @@ def main(argv=None) -> int:
         command = _command_of(argv)
         args = build_parser(command if command in SUBCOMMANDS else "").parse_args(argv)
         _configure_logging(args)
-        status = _run(args, argv)
-        interrupts.check()  # a signal that some library swallowed is not lost
+        # a signal that some library swallowed is not lost; a warning about the result is said
+        # once the command has ended whole (interrupts.warn_at_end)
+        with interrupts.said_at_end():
+            status = _run(args, argv)
         return status
     except SystemExit as stop:  # --help and --version
         return int(stop.code or 0)
     except UsageError as error:
+        interrupts.command_ended()  # from here on a signal adds no second line
         print(f"mrcal: error: {_one_line(error)}", file=sys.stderr)
         return EXIT_INPUT
     except KeyboardInterrupt as stop:
+        interrupts.command_ended()
         print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
         return 143 if isinstance(stop, interrupts.Terminated) else 130
     except Exception as error:
+        interrupts.command_ended()
         if _interrupted_import(error) or interrupts.received():
             print("mrcal: interrupted; files written so far are complete", file=sys.stderr)
             return interrupts.received() or 130

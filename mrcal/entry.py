@@ -20,7 +20,12 @@ def main() -> int:
         sys.stderr.write("mrcal: interrupted; nothing was written\n")
         sys.stderr.flush()
         os._exit(getattr(stop, "status", 130))
-    status = command_line()
+    try:
+        status = command_line()
+    except KeyboardInterrupt as stop:  # a signal just as the command line reported its end
+        sys.stderr.write("mrcal: interrupted; files written so far are complete\n")
+        status = getattr(stop, "status", 130)
+    interrupts.ignore()  # ended: a signal now changes nothing (nor kills the exit with -2)
     if status in EXIT_INTERRUPTED:
         # leave at once: an interrupt in the middle of an extension module's import can leave the
         # interpreter's shutdown to re-raise it (exit by SIGINT); every file is already whole

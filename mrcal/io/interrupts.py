@@ -1,20 +1,31 @@
 """SIGINT and SIGTERM as exceptions that are never lost.
 
 The command line installs :func:`install` first thing (``python -m mrcal`` before any heavy
-import): both signals raise :class:`Interrupted` (SIGTERM as :class:`Terminated`), a
-KeyboardInterrupt, so every atomic write cleans up after itself. A signal that arrives inside
-code that swallows exceptions (a weakref callback of a process pool starting up) is still
-remembered: :func:`check` raises it again at the next safe point, and the command line asks
-:func:`received` before it reports success. :func:`deferred` blocks both signals around a
-critical section (pool start-up, submission, shutdown); they are delivered when it ends.
+import): the first of the two signals raises :class:`Interrupted` (SIGTERM as
+:class:`Terminated`), a KeyboardInterrupt, so every atomic write cleans up after itself; a second
+one changes nothing (the command is stopping already), so the clean-up cannot be cut in two.
+A signal that arrives inside code that swallows exceptions (a weakref callback of a process pool
+starting up) is still remembered: :func:`check` raises it again at the next safe point, and the
+command line asks :func:`received` before it reports success.
+
+:func:`deferred` holds both signals around a critical section (pool start-up, submission, a
+lock): they are raised when it ends. The hold is the handler's own, not only the thread's signal
+mask: CPython runs a Python handler in the main thread whichever thread the kernel delivered the
+signal to, and a thread that does not block it (BLAS, a pool's helpers) would otherwise let it
+raise in the middle of the section. While a command runs, :func:`silenced_after_signal` keeps its
+log quiet once a signal came (its one line is the interrupt's), and :func:`warn_at_end` holds a
+warning about the result until the command has ended whole.
 """
 
 import contextlib
+import logging
+import os
 import signal
 import sys
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _received = []
+_holding = 0  # depth of held sections: a signal meanwhile is remembered, not raised
 
 
 class Interrupted(KeyboardInterrupt):
@@ -29,9 +40,14 @@ class Terminated(Interrupted):
     status = 143
 
 
+def _stop(signum):
+    return Terminated() if signum == signal.SIGTERM else Interrupted()
+
+
 def _raise(signum, frame):
     _received.append(signum)
-    raise Terminated() if signum == signal.SIGTERM else Interrupted()
+    if not _holding:
+        raise _stop(signum)
 
 
 # A pool (or a Dask cluster) stopped by a signal leaves its semaphores to multiprocessing's
@@ -54,9 +70,12 @@ def _drop_swallowed_signal(unraisable):
 
 
 def install():
-    """Both signals raise; returns the previous handlers, for :func:`restore`."""
+    """Both signals raise; returns the previous handlers, for :func:`restore`. A signal
+    received under an outer :func:`install` (``python -m mrcal`` installs before it loads the
+    command line, which installs again) is kept."""
     global _next_hook
-    _received.clear()
+    if signal.getsignal(signal.SIGINT) is not _raise:
+        _received.clear()
     if _TRACKER_NOTE not in sys.warnoptions:
         sys.warnoptions.append(_TRACKER_NOTE)
     if sys.unraisablehook is not _drop_swallowed_signal:
@@ -65,8 +84,29 @@ def install():
 
 
 def restore(previous):
+    """Put back the handlers :func:`install` returned; leaving the outermost install forgets
+    its signals (a later command of the same process starts afresh)."""
+    global _holding
     for signum, handler in previous.items():
         signal.signal(signum, handler)
+    if previous.get(signal.SIGINT) is not _raise:
+        _received.clear()
+        _holding = 0
+
+
+def command_ended():
+    """The command's work is done and said: a signal from now on is remembered, never raised
+    (until the outermost :func:`restore`), so it cannot add a second line to the last one."""
+    global _holding
+    _holding += 1
+
+
+def ignore():
+    """The command has ended: a signal from now on changes nothing. Ignored, not left to
+    Python's handler, which the interpreter's shutdown resets to the default (killed by the
+    signal, exit -2) while it still runs."""
+    for signum in SIGNALS:
+        signal.signal(signum, signal.SIG_IGN)
 
 
 def received():
@@ -79,27 +119,109 @@ def received():
 def check():
     """Raise again a signal that code swallowed (e.g. a weakref callback ignores exceptions)."""
     if _received:
-        raise Terminated() if _received[0] == signal.SIGTERM else Interrupted()
+        raise _stop(_received[0])
+
+
+@contextlib.contextmanager
+def held():
+    """The body runs whole: SIGINT and SIGTERM meanwhile are only remembered (see
+    :func:`check`). They are blocked in this thread too, so a process forked meanwhile starts
+    with both blocked until :func:`in_worker` has set its own handlers."""
+    global _holding
+    _holding += 1
+    try:
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+        try:
+            yield
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+    finally:
+        _holding -= 1
 
 
 @contextlib.contextmanager
 def deferred():
-    """Block SIGINT and SIGTERM for the body; a signal sent meanwhile is raised at its end."""
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+    """Hold SIGINT and SIGTERM for the body (:func:`held`); one sent meanwhile is raised at its
+    end."""
+    with held():
+        yield
+    check()
+
+
+class _QuietAfterSignal(logging.Filter):
+    def filter(self, record):
+        return not _received
+
+
+def silenced_after_signal():
+    """Drop every log record once a signal came (a handler filter on the root logger's
+    handlers): a warning on the way out of an interrupted command (a point or a run-up cut
+    short, a pool's shutdown) is not news; the interrupt's own line is the last word."""
+    for handler in logging.getLogger().handlers:
+        handler.addFilter(_QuietAfterSignal())
+
+
+_at_end = None  # inside said_at_end(): the warnings held until the command has ended
+
+
+def warn_at_end(logger, message, *args):
+    """A warning about a result (e.g. the optimiser stopped before converging). Inside
+    :func:`said_at_end` (a command line run) it is held and said once the command has ended
+    whole, never if a signal stops it first; elsewhere (the Python API) it is said at once."""
+    if _at_end is None:
+        logger.warning(message, *args)
+    else:
+        _at_end.append((logger, message, args))
+
+
+@contextlib.contextmanager
+def said_at_end():
+    """Hold :func:`warn_at_end`'s warnings for the body; if it ends without an exception and no
+    signal came, the command has ended (:func:`command_ended`): say them."""
+    global _at_end
+    outer, _at_end = _at_end, []
     try:
         yield
+        notes = _at_end
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        _at_end = outer
     check()
+    command_ended()
+    for logger, message, args in notes:
+        logger.warning(message, *args)
 
 
 def in_worker():
     """A pool worker: Ctrl-C at the terminal reaches the whole process group, but the parent
     alone decides (it stops the workers); SIGTERM, which stops a worker, is unblocked (a worker
-    started inside :func:`deferred` inherits the blocked mask)."""
+    started inside :func:`deferred` inherits the blocked mask). The worker dies with its parent
+    (Linux): a parent gone by any road leaves no worker computing on."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent()
     signal.pthread_sigmask(signal.SIG_UNBLOCK, SIGNALS)
+
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent():
+    """SIGKILL this process when the thread that started it ends (prctl PR_SET_PDEATHSIG;
+    pools start their workers from the main thread); nothing where prctl is not available."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    parent = os.getppid()
+    with contextlib.suppress(OSError, AttributeError):
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0 and \
+                os.getppid() != parent:
+            os._exit(1)  # the parent died before the request: nobody waits for this worker
+
+
+# a pool's manager thread, once its workers are killed, notices at once; bounded all the same
+_STOP_WAIT_S = 10.0
 
 
 @contextlib.contextmanager
@@ -123,18 +245,23 @@ def process_pool(workers, mp_context, **kwargs):
 
 
 def stop_pool(pool):
-    """Kill the workers of ``pool`` and shut it down (the killed workers break it at once,
-    so the wait is short; it releases the pool's semaphores, which the multiprocessing
-    resource tracker would otherwise report at exit). A second signal meanwhile changes
-    nothing: the command is stopping already."""
+    """Kill the workers of ``pool`` and shut it down, held (a second signal changes nothing:
+    the command is stopping already). The killed workers break the pool at once, so the wait
+    for its manager thread is short, and bounded; it releases the pool's semaphores, which the
+    multiprocessing resource tracker would otherwise report at exit."""
     import gc
 
-    try:
+    with held():
         for process in list((getattr(pool, "_processes", None) or {}).values()):
             with contextlib.suppress(OSError, ValueError, AttributeError):
                 process.kill()
-        pool.shutdown(wait=True, cancel_futures=True)
-    except KeyboardInterrupt:
-        pass
-    del pool
-    gc.collect()
+        # shutdown(wait=True), with a bounded wait
+        manager = getattr(pool, "_executor_manager_thread", None)
+        results = getattr(pool, "_result_queue", None)
+        pool.shutdown(wait=False, cancel_futures=True)
+        if manager is not None and manager.ident is not None:  # started
+            manager.join(_STOP_WAIT_S)
+            if results is not None and not manager.is_alive():
+                results.close()
+        del pool, results
+        gc.collect()

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from mrcal.errors import ConfigError
-from mrcal.io import progress
+from mrcal.io import interrupts, progress
 from mrcal.io.notebook import Displayed, inline
 
 log = logging.getLogger("mrcal")
@@ -466,8 +466,10 @@ def optimize(objective, executor, options=OptimizeOptions(), x0=None):
         mapper.bar.close()
     best = min(history, key=lambda h: h["objective"])
     if not result.success:
-        log.warning("optimize: stopped after %d generations without converging (%s); the best "
-                    "schedule so far is kept: raise --maxiter to go on", mapper.generation - 1,
-                    result.message)
+        # said once the command has ended whole: an interrupted one did not stop by itself
+        interrupts.warn_at_end(
+            log, "optimize: stopped after %d generations without converging (%s); the best "
+            "schedule so far is kept: raise --maxiter to go on", mapper.generation - 1,
+            result.message)
     return OptimizationResult(np.asarray(result.x), float(result.fun), tuple(objective.names),
                               best, history, str(result.message), bool(result.success))
