@@ -155,7 +155,9 @@ class _Session:
 
     def __enter__(self):
         import gmsh
-        gmsh.initialize(self.argv, readConfigFiles=False)
+        # not interruptible: gmsh would set Ctrl-C to its default action (killed, no line, pool
+        # workers left computing) instead of the command line's handler
+        gmsh.initialize(self.argv, readConfigFiles=False, interruptible=False)
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.logger.start()
         self.gmsh = gmsh

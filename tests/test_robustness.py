@@ -1572,3 +1572,127 @@ def test_a_signal_swallowed_by_a_callback_prints_no_traceback():
     finally:
         interrupts.restore(previous)
         sys.unraisablehook = previous_hook
+
+
+# ---------------------------------------------------------------- class 1: the safety net itself
+
+@pytest.fixture
+def handlers():
+    """The command line's signal handlers for one test, the previous ones put back after."""
+    from mrcal.io import interrupts
+
+    previous = interrupts.install()
+    yield interrupts
+    interrupts.restore(previous)
+
+
+def _deliver(signum):
+    """Run the installed handler of ``signum`` as CPython does when the signal arrives."""
+    signal.getsignal(signum)(signum, None)
+
+
+def test_a_held_section_holds_a_signal_delivered_to_another_thread(handlers):
+    """The kernel hands a process's signal to a thread that does not block it (a BLAS or a
+    pool thread) when the main thread does, and CPython then runs the Python handler in the
+    main thread at its next bytecode, in the middle of the section: a section held by the
+    signal mask alone raised there (pool start-up: a worker forked but not yet recorded, never
+    stopped). The handler is called here as CPython calls it then (the kernel's choice of
+    thread, and when CPython notices, are not reproducible in a test)."""
+    finished = []
+    with pytest.raises(handlers.Interrupted):
+        with handlers.deferred():
+            _deliver(signal.SIGINT)
+            finished.append("start-up")
+    assert finished == ["start-up"]  # raised at the end of the section, not inside it
+    assert handlers.received() == 130
+    with pytest.raises(handlers.Terminated):  # a second signal raises again, outside a section
+        _deliver(signal.SIGTERM)
+
+
+def test_a_stop_held_by_the_end_of_a_command_adds_no_line(handlers, caplog):
+    """A warning about the result (the optimiser not converged) waits for the command's end: it
+    is said when the command ends whole, never when a signal stopped it first; after a signal
+    the log is silent (the interrupt's line is the last); and a signal once the command has
+    ended changes nothing."""
+    import logging
+
+    log = logging.getLogger("mrcal")
+    caplog.set_level(logging.INFO, logger="mrcal")
+    with handlers.said_at_end():
+        handlers.warn_at_end(log, "not converged %d", 1)
+        assert caplog.messages == []
+    assert caplog.messages == ["not converged 1"]
+    _deliver(signal.SIGINT)  # after the end: remembered, not raised
+    assert handlers.received() == 130
+
+    caplog.clear()
+    handlers.restore({signal.SIGINT: signal.default_int_handler})  # a new command
+    handlers.install()
+    handler = logging.StreamHandler(open(os.devnull, "w"))
+    logging.getLogger().addHandler(handler)
+    handlers.silenced_after_signal()
+    seen = []
+    handler.emit = lambda record: seen.append(record.getMessage())
+    try:
+        with pytest.raises(handlers.Interrupted):
+            with handlers.said_at_end():
+                handlers.warn_at_end(log, "not converged %d", 2)
+                log.warning("before the signal")
+                _deliver(signal.SIGINT)
+        log.warning("on the way out")
+    finally:
+        logging.getLogger().removeHandler(handler)
+        handler.stream.close()
+    assert seen == ["before the signal"]
+    assert "not converged 2" not in caplog.messages
+
+
+def test_a_pool_worker_dies_with_its_parent():
+    """However the parent ends (SIGKILL here: no handler runs), its pool workers do not go on
+    computing: in_worker asks the kernel to kill a worker when its parent goes."""
+    from mrcal.io import interrupts
+
+    read, write = os.pipe()
+    middle = os.fork()
+    if middle == 0:  # the parent of the worker
+        worker = os.fork()
+        if worker == 0:
+            interrupts.in_worker()
+            os.write(write, b"ready\n")
+            time.sleep(30)
+            os._exit(0)
+        os.write(write, f"{worker}\n".encode())
+        time.sleep(30)
+        os._exit(0)
+    lines = b""
+    while lines.count(b"\n") < 2:
+        lines += os.read(read, 64)
+    worker = int(next(w for w in lines.split() if w.isdigit()))
+    os.kill(middle, signal.SIGKILL)
+    os.waitpid(middle, 0)
+
+    def gone():
+        try:
+            state = Path(f"/proc/{worker}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            return True
+        return state in ("Z", "X")  # dead, waiting for its new parent to reap it
+
+    try:
+        assert _wait_for(gone, 5), "the worker outlived its parent"
+    finally:
+        with __import__("contextlib").suppress(OSError):
+            os.kill(worker, signal.SIGKILL)
+        os.close(read)
+        os.close(write)
+
+
+def test_meshing_a_drawing_keeps_the_signal_handlers(handlers, tmp_path):
+    """gmsh's API sets Ctrl-C to the default action while it is initialised (interruptible):
+    a signal while a drawing is meshed killed the command (exit -2, no line, pool workers left
+    computing)."""
+    from geometry.drawing import _Session
+
+    with _Session({}):
+        assert signal.getsignal(signal.SIGINT) is handlers._raise
+    assert signal.getsignal(signal.SIGINT) is handlers._raise
