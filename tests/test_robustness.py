@@ -22,6 +22,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import pytest
@@ -1630,20 +1631,25 @@ def test_a_stop_held_by_the_end_of_a_command_adds_no_line(handlers, caplog):
     handlers.install()
     handler = logging.StreamHandler(open(os.devnull, "w"))
     logging.getLogger().addHandler(handler)
-    handlers.silenced_after_signal()
     seen = []
     handler.emit = lambda record: seen.append(record.getMessage())
     try:
-        with pytest.raises(handlers.Interrupted):
-            with handlers.said_at_end():
-                handlers.warn_at_end(log, "not converged %d", 2)
-                log.warning("before the signal")
-                _deliver(signal.SIGINT)
-        log.warning("on the way out")
+        with warnings.catch_warnings(record=True) as shown:
+            warnings.simplefilter("always")
+            handlers.silenced_after_signal()
+            with pytest.raises(handlers.Interrupted):
+                with handlers.said_at_end():
+                    handlers.warn_at_end(log, "not converged %d", 2)
+                    log.warning("before the signal")
+                    warnings.warn("a Python warning before the signal")
+                    _deliver(signal.SIGINT)
+            log.warning("on the way out")
+            warnings.warn("a Python warning on the way out")
     finally:
         logging.getLogger().removeHandler(handler)
         handler.stream.close()
     assert seen == ["before the signal"]
+    assert [str(w.message) for w in shown] == ["a Python warning before the signal"]
     assert "not converged 2" not in caplog.messages
 
 

@@ -154,11 +154,25 @@ class _QuietAfterSignal(logging.Filter):
 
 
 def silenced_after_signal():
-    """Drop every log record once a signal came (a handler filter on the root logger's
-    handlers): a warning on the way out of an interrupted command (a point or a run-up cut
-    short, a pool's shutdown) is not news; the interrupt's own line is the last word."""
+    """Drop every log record and Python warning once a signal came (a filter on the root
+    logger's handlers, a wrapped ``warnings.showwarning``): a warning on the way out of an
+    interrupted command (a point or a run-up cut short, a pool's shutdown) is not news; the
+    interrupt's own line is the last word."""
+    import warnings
+
     for handler in logging.getLogger().handlers:
         handler.addFilter(_QuietAfterSignal())
+    if not getattr(warnings.showwarning, "quiet_after_signal", False):
+        warnings.showwarning = _quiet_after_signal(warnings.showwarning)
+
+
+def _quiet_after_signal(show):
+    def showwarning(*args, **kwargs):
+        if not _received:
+            show(*args, **kwargs)
+
+    showwarning.quiet_after_signal = True
+    return showwarning
 
 
 _at_end = None  # inside said_at_end(): the warnings held until the command has ended
