@@ -18,7 +18,6 @@ warning about the result until the command has ended whole.
 """
 
 import contextlib
-import logging
 import os
 import signal
 import sys
@@ -148,7 +147,10 @@ def deferred():
     check()
 
 
-class _QuietAfterSignal(logging.Filter):
+class _QuietAfterSignal:
+    """A logging filter (any object with ``filter``: logging is not imported before the
+    handlers are installed)."""
+
     def filter(self, record):
         return not _received
 
@@ -158,6 +160,7 @@ def silenced_after_signal():
     logger's handlers, a wrapped ``warnings.showwarning``): a warning on the way out of an
     interrupted command (a point or a run-up cut short, a pool's shutdown) is not news; the
     interrupt's own line is the last word."""
+    import logging
     import warnings
 
     for handler in logging.getLogger().handlers:
