@@ -1389,6 +1389,23 @@ def test_a_signal_at_any_moment_of_the_sweep_pool(delay_s, sig, tmp_path):
     assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["int", "term"])
+def test_an_optimisation_interrupted_after_its_generations_does_not_claim_it_stopped(sig,
+                                                                                     tmp_path):
+    """The generations are over and the best schedule's report is running (its Campbell line)
+    when the signal comes: the optimiser's "stopped ... without converging" was said already,
+    a second line beside the interrupt's, and a claim the stopped command did not keep."""
+    args = [a for a in INTERRUPTED["optimize"] if a != "-q"]
+    outcome, _ = _signal_after_line(args, "forward critical speeds", 0.0, sig, tmp_path)
+    assert outcome.status == (130 if sig == signal.SIGINT else 143), outcome.describe()
+    assert "without converging" not in outcome.err, outcome.describe()
+    assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
+    assert "generation 2:" in outcome.err, outcome.describe()  # the signal came after them
+    assert leftovers(tmp_path) == []
+    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
+
+
 # ---------------------------------------------------------------- class 4: Dask addresses
 
 @pytest.mark.parametrize("text", ["garbage", "", "tcp://", "tcp://host", "host:0",
