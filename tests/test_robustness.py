@@ -1673,6 +1673,8 @@ def test_a_stop_held_by_the_end_of_a_command_adds_no_line(handlers, caplog):
 def test_a_pool_worker_dies_with_its_parent():
     """However the parent ends (SIGKILL here: no handler runs), its pool workers do not go on
     computing: in_worker asks the kernel to kill a worker when its parent goes."""
+    import contextlib
+
     from mrcal.io import interrupts
 
     read, write = os.pipe()
@@ -1704,13 +1706,13 @@ def test_a_pool_worker_dies_with_its_parent():
     try:
         assert _wait_for(gone, 5), "the worker outlived its parent"
     finally:
-        with __import__("contextlib").suppress(OSError):
+        with contextlib.suppress(OSError):
             os.kill(worker, signal.SIGKILL)
         os.close(read)
         os.close(write)
 
 
-def test_meshing_a_drawing_keeps_the_signal_handlers(handlers, tmp_path):
+def test_meshing_a_drawing_keeps_the_signal_handlers(handlers):
     """gmsh's API sets Ctrl-C to the default action while it is initialised (interruptible):
     a signal while a drawing is meshed killed the command (exit -2, no line, pool workers left
     computing)."""

@@ -1,20 +1,23 @@
 """SIGINT and SIGTERM as exceptions that are never lost.
 
 The command line installs :func:`install` first thing (``python -m mrcal`` before any heavy
-import): the first of the two signals raises :class:`Interrupted` (SIGTERM as
-:class:`Terminated`), a KeyboardInterrupt, so every atomic write cleans up after itself; a second
-one changes nothing (the command is stopping already), so the clean-up cannot be cut in two.
-A signal that arrives inside code that swallows exceptions (a weakref callback of a process pool
-starting up) is still remembered: :func:`check` raises it again at the next safe point, and the
-command line asks :func:`received` before it reports success.
+import): both signals raise :class:`Interrupted` (SIGTERM as :class:`Terminated`), a
+KeyboardInterrupt, so every atomic write cleans up after itself. A signal that arrives inside
+code that swallows exceptions (a weakref callback of a process pool starting up) is still
+remembered: :func:`check` raises it again at the next safe point, and the command line asks
+:func:`received` before it reports success.
 
 :func:`deferred` holds both signals around a critical section (pool start-up, submission, a
 lock): they are raised when it ends. The hold is the handler's own, not only the thread's signal
 mask: CPython runs a Python handler in the main thread whichever thread the kernel delivered the
 signal to, and a thread that does not block it (BLAS, a pool's helpers) would otherwise let it
-raise in the middle of the section. While a command runs, :func:`silenced_after_signal` keeps its
-log quiet once a signal came (its one line is the interrupt's), and :func:`warn_at_end` holds a
-warning about the result until the command has ended whole.
+raise in the middle of the section. Stopping a pool (:func:`stop_pool`) is held too: a second
+signal cannot cut it in two.
+
+One line at the end: while a command runs, :func:`silenced_after_signal` keeps its log quiet once
+a signal came (the last line is the interrupt's), :func:`warn_at_end` holds a warning about the
+result until the command has ended whole, and a signal after its last line changes nothing
+(:func:`command_ended`, then :func:`ignore`).
 """
 
 import contextlib
