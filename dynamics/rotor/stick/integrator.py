@@ -30,8 +30,7 @@ from dynamics.errors import DynamicsError, FilmContactError
 from dynamics.rotor.integrate import (IntegrationFailure, RunUpResult, SolverStalled,
                                       outputs, record_grid_size, tolerance_vector)
 from dynamics.rotor.stick.friction_set import DIRECTIONS
-from dynamics.rotor.stick.mechanics import (RotorOnFilms, constrained_acceleration,
-                                            hold_forces, velocity_change)
+from dynamics.rotor.stick.mechanics import Mode, RotorOnFilms, velocity_change
 
 _IMPLICIT = ("Radau", "BDF", "LSODA")
 BAND_EXIT = 2.0   # speed (in stick velocities) above which a slipping journal leaves the band
@@ -150,8 +149,8 @@ class StickSlipIntegration:
         x0 = np.zeros(2 * n) if state0 is None else np.asarray(state0, dtype=float)
         self._t, self._x = 0.0, x0.copy()
         self._stuck, self._band, self._sets = frozenset(), set(), {}
-        self._slipping_of = {}               # stuck set -> slipping flags per contact
-        self._times, self._states, self._stuck_rec, self._hold_rec = [], [], [], []
+        self._modes = {}                     # stuck set -> its Mode
+        self._times, self._states, self._stuck_rec = [], [], []
         self._next_index = 1
         self._grid = record_grid_size(self.t_end, settings.record_interval)
         self._counts = {"n_rhs": 0, "n_jac": 0, "n_steps": 0}
@@ -194,22 +193,19 @@ class StickSlipIntegration:
         n = self.mech.n_dof
         return float(np.hypot(*(self.mech.maps[i] @ x[n:])))
 
-    def _slipping(self, stuck):
-        found = self._slipping_of.get(stuck)
+    def _mode(self, stuck):
+        """The :class:`Mode` of the stuck set ``stuck`` (the system's own, if it has one),
+        kept: a run visits a few sets many times."""
+        found = self._modes.get(stuck)
         if found is None:
-            found = self._slipping_of[stuck] = np.array([i not in stuck
-                                                         for i in range(self.mech.n_contacts)])
+            make = getattr(self.mech, "mode", None)
+            found = self._modes[stuck] = make(stuck) if make is not None else Mode(self.mech,
+                                                                                stuck)
         return found
 
     def _rhs(self, t, x):
         self._counts["n_rhs"] += 1
-        return self._mode_rhs(t, x)
-
-    def _mode_rhs(self, t, x):
-        """dx/dt in the present stuck set, x of shape (2 n_dof,) or (2 n_dof, m)."""
-        n = self.mech.n_dof
-        free = self.mech.acceleration(t, x, self._slipping(self._stuck))
-        return np.concatenate([x[n:], constrained_acceleration(self.mech, self._stuck, free)])
+        return self._mode(self._stuck).rhs(t, x)
 
     def _jacobian(self, t, x):
         """Finite-difference d(rhs)/dx from one vectorised call, as
@@ -217,7 +213,8 @@ class StickSlipIntegration:
         self._counts["n_jac"] += 1
         n = self.mech.n_dof
         step = 1e-7 * np.maximum(np.abs(x), 100 * self._atol)
-        values = self._mode_rhs(t, np.column_stack([x, x[:, None] + np.diag(step)]))
+        values = self._mode(self._stuck).rhs(t, np.column_stack([x, x[:, None]
+                                                                  + np.diag(step)]))
         jac = (values[:, 1:] - values[:, :1]) / step[None, :]
         jac[:n] = np.hstack([np.zeros((n, n)), np.eye(n)])
         return jac
@@ -248,10 +245,10 @@ class StickSlipIntegration:
         """``{i: (gauge, slip direction in rad)}`` of the stuck contacts at (t, x)."""
         if not stuck:
             return {}
-        free = self.mech.acceleration(t, x, self._slipping(stuck))
+        mode = self._mode(stuck)
         self._counts["n_rhs"] += 1
-        lam = hold_forces(self.mech, stuck, free)
-        return {i: self._set(i, t, x).gauge(lam[k]) for k, i in enumerate(sorted(stuck))}
+        lam = mode.hold_forces(t, x)
+        return {i: self._set(i, t, x).gauge(lam[k]) for k, i in enumerate(mode.order)}
 
     # ------------------------------------------------------------------ switching
 
@@ -380,9 +377,17 @@ class StickSlipIntegration:
     def _first_event(self, t_old, t_new, dense):
         """The end of the step or the earliest event in it: (time, None) or
         (time, ("stick" | "slip", contact))."""
-        events = [self._slip_time(i, t_old, t_new, dense) for i in self._stuck]
-        events += [self._stick_time(i, t_old, t_new, dense) for i in
-                   range(self.mech.n_contacts) if i not in self._stuck and i not in self._band]
+        events = []
+        if self._stuck:
+            at_end = self._gauges(t_new, dense(t_new), self._stuck)
+            events += [self._slip_time(i, t_old, t_new, dense) for i in sorted(self._stuck)
+                       if at_end[i][0] > 1.0]
+        watched = [i for i in range(self.mech.n_contacts)
+                   if i not in self._stuck and i not in self._band]
+        if watched:
+            times = t_old + (t_new - t_old) * self._fractions
+            velocities = dense(times)[self.mech.n_dof:]
+            events += [self._stick_time(i, times, velocities, dense) for i in watched]
         events = [e for e in events if e is not None]
         if not events:
             return t_new, None
@@ -390,21 +395,19 @@ class StickSlipIntegration:
         return first[0], first[1:]
 
     def _slip_time(self, i, t_old, t_new, dense):
-        """Time at which stuck contact i's gauge reaches 1 in the step, or None."""
+        """Time at which stuck contact i's gauge reaches 1 in the step (its gauge at t_new
+        is above 1)."""
         def excess(t):
             return self._gauges(t, dense(t), self._stuck)[i][0] - 1.0
-        if excess(t_new) <= 0:
-            return None
         if excess(t_old) >= 0:
             return (t_old, "slip", i)
         return (brentq(excess, t_old, t_new, xtol=self.stick.event_time_tolerance), "slip", i)
 
-    def _stick_time(self, i, t_old, t_new, dense):
+    def _stick_time(self, i, times, velocities, dense):
         """First time in the step at which slipping contact i slows to stick_velocity, or
-        None."""
-        times = t_old + (t_new - t_old) * self._fractions
+        None; ``velocities`` (n_dof, len(times)) are q' at the step's ``times``."""
         n, limit = self.mech.n_dof, self.stick.stick_velocity
-        speeds = np.hypot(*(self.mech.maps[i] @ dense(times)[n:]))
+        speeds = np.hypot(*(self.mech.maps[i] @ velocities))
         below = np.flatnonzero(speeds[1:] <= limit)
         if below.size == 0:
             return None
@@ -436,25 +439,30 @@ class StickSlipIntegration:
             self._record_at(times, dense(times))
 
     def _record_at(self, times, states):
-        """Append samples (states of shape (2 n_dof, m)) with the stuck flags and hold forces."""
+        """Append samples (states of shape (2 n_dof, m)) with the stuck set; their hold
+        forces are found in :meth:`result`, per stuck set in one vectorised call."""
+        self._times.extend(times.tolist())
+        self._states.extend(states.T)
+        self._stuck_rec.extend([self._stuck] * times.size)
+
+    def _hold_record(self, times, states):
+        """Stuck flags (n_contacts, n) and hold forces (n_contacts, 2, n) of the samples."""
         nc, m = self.mech.n_contacts, times.size
         stuck = np.zeros((nc, m), dtype=bool)
         hold = np.full((nc, 2, m), np.nan)
-        if self._stuck:
-            free = self.mech.acceleration(times, states, self._slipping(self._stuck))
-            lam = hold_forces(self.mech, self._stuck, free)
-            for k, i in enumerate(sorted(self._stuck)):
-                stuck[i], hold[i] = True, lam[k]
-        self._times.extend(times.tolist())
-        self._states.extend(states.T)
-        self._stuck_rec.append(stuck)
-        self._hold_rec.append(hold)
+        for stuck_set in set(self._stuck_rec) - {frozenset()}:
+            columns = np.array([s == stuck_set for s in self._stuck_rec])
+            mode = self._mode(stuck_set)
+            lam = mode.hold_forces(times[columns], states[:, columns])
+            for k, i in enumerate(mode.order):
+                stuck[i, columns], hold[i][:, columns] = True, lam[k]
+        return stuck, hold
 
     def result(self, complete=True):
         """The samples recorded so far as a :class:`StickSlipResult`."""
+        time, state = np.asarray(self._times), np.asarray(self._states).T
+        stuck, hold = self._hold_record(time, state)
         return StickSlipResult(
-            time=np.asarray(self._times), state=np.asarray(self._states).T,
-            n_rhs=self._counts["n_rhs"], n_jac=self._counts["n_jac"],
+            time=time, state=state, n_rhs=self._counts["n_rhs"], n_jac=self._counts["n_jac"],
             n_steps=self._counts["n_steps"], wall_time=self._wall, complete=complete,
-            stuck=np.concatenate(self._stuck_rec, axis=1),
-            hold_force=np.concatenate(self._hold_rec, axis=2), events=list(self._events))
+            stuck=stuck, hold_force=hold, events=list(self._events))

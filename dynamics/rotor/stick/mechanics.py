@@ -12,7 +12,11 @@ is v_i = T_i q' with constant maps T_i (2 x n_dof). It provides
 - ``friction_set(i, t, x)``: the :class:`FrictionSet` of contact i at rest at x;
 - ``check(t, x)``: raises when the state is not admissible (film contact).
 
-:class:`RotorOnFilms` is the rigid rotor of a :class:`dynamics.rotor.runup.RunUp` on its films.
+A system may also provide ``mode(stuck)``, the :class:`Mode` of a stuck set (the integrator
+asks for one per set and keeps it); without it the integrator builds the generic :class:`Mode`.
+
+:class:`RotorOnFilms` is the rigid rotor of a :class:`dynamics.rotor.runup.RunUp` on its films;
+its modes (:class:`CompiledMode`) are one compiled call per right-hand side.
 """
 
 import numpy as np
@@ -72,6 +76,84 @@ def velocity_change(system, stuck, contact_velocity):
     a = constraint_map(system.maps, stuck)
     return system.inverse_mass @ a.T @ np.linalg.solve(a @ system.inverse_mass @ a.T,
                                                         contact_velocity)
+
+
+class Mode:
+    """The motion of a system with the journals of one stuck set held at rest.
+
+    Parameters
+    ----------
+    system : object
+        The system (the interface of this module).
+    stuck : frozenset of int
+        The contacts held at rest.
+    """
+
+    def __init__(self, system, stuck):
+        self.system, self.stuck = system, frozenset(stuck)
+        self.order = sorted(self.stuck)
+        self.slipping = np.array([i not in self.stuck for i in range(system.n_contacts)])
+
+    def free(self, t, x):
+        """q'' without the stuck journals' films (their hold forces not yet applied), shape
+        (n_dof,) or (n_dof, m); ``t`` a float or an array of m times (s)."""
+        return self.system.acceleration(t, x, self.slipping)
+
+    def rhs(self, t, x):
+        """dx/dt with the stuck journals held at rest, x of shape (2 n_dof,) or (2 n_dof, m)."""
+        n = self.system.n_dof
+        free = self.free(t, x)
+        return np.concatenate([x[n:], constrained_acceleration(self.system, self.stuck, free)])
+
+    def hold_forces(self, t, x):
+        """Film forces holding the stuck journals at rest, N, shape (len(stuck), 2[, m])."""
+        return hold_forces(self.system, self.stuck, self.free(t, x))
+
+
+class CompiledMode(Mode):
+    """:class:`Mode` of a :class:`RotorOnFilms` on compiled dampers: at one time the right-hand
+    side is one call of :func:`dynamics.film.kernel.rotor_rhs` with the stuck supports as
+    NO_DAMPER, then the constraint's projection; equal to the generic mode's arithmetic (the
+    same calls in the same order), without its Python layers. A state the kernel refuses takes
+    the generic path, which raises with its message."""
+
+    def __init__(self, system, stuck):
+        super().__init__(system, stuck)
+        rotor, kinds, p1, rule1, p2, rule2 = system.runup._compiled
+        self._arguments = (rotor, np.where(self.slipping, kinds, kernel.NO_DAMPER), p1, rule1,
+                           p2, rule2)
+        self._constraint = _constraint(system, self.stuck) if self.stuck else None
+        self._locked = bool(self.stuck) and 2 * len(self.stuck) >= system.n_dof
+
+    def _derivative(self, t, x):
+        """The kernel's dx/dt of x, shape (2 n_dof, m), or None on a state it refuses."""
+        states = np.ascontiguousarray(x.reshape(2 * self.system.n_dof, -1))
+        out = np.empty_like(states)
+        if kernel.rotor_rhs(*self._arguments, *_profiles(self.system.runup, t), states,
+                            out) != kernel.OK:
+            return None
+        return out
+
+    def free(self, t, x):
+        if np.ndim(t) == 0:
+            out = self._derivative(float(t), x)
+            if out is not None:
+                n = self.system.n_dof
+                return out[n:].reshape((n,) + np.shape(x)[1:])
+        return super().free(t, x)
+
+    def rhs(self, t, x):
+        out = self._derivative(t, x)
+        if out is None:
+            return super().rhs(t, x)
+        n = self.system.n_dof
+        if self._locked:                # every coordinate locked: at rest exactly
+            out[n:] = 0.0
+        elif self._constraint is not None:
+            a, inverse, m_inv_at = self._constraint
+            free = out[n:].reshape((n,) + np.shape(x)[1:])
+            out[n:] = (free - m_inv_at @ (inverse @ (a @ free))).reshape(n, -1)
+        return out.reshape(np.shape(x))
 
 
 class RotorOnFilms:
@@ -158,6 +240,10 @@ class RotorOnFilms:
         if found is None:
             found = cache[key] = np.where(slipping, kinds, kernel.NO_DAMPER)
         return found
+
+    def mode(self, stuck):
+        """The :class:`Mode` of the stuck set ``stuck``: compiled when the dampers are."""
+        return (CompiledMode if self.runup._compiled is not None else Mode)(self, stuck)
 
     def friction_set(self, i, t, x):
         """The friction set of support i with its journal at rest at state ``x``, time ``t``."""
