@@ -315,3 +315,88 @@ def rotor_jacobian(rotor, kinds, p1, rule1, p2, rule2, omega, epsilon, angle, cu
         for r in range(4):
             jac[r, c] = 1.0 if c == r + 4 else 0.0
     return OK
+
+
+# --------------------------------------------------------------------------- the film at rest
+
+PLUG_CELLS = 4        # cells of the film's circle per friction-set direction (plug_limits)
+
+
+@_jit
+def _plug_loads(p, curve, theta, y, z, current):
+    """Plug-limit film loads (Pa m) at angle theta (rad) of a journal at rest at (y, z): on
+    the squeeze side (hdot < 0) and on the suction side (hdot > 0), ``film_load_node`` as the
+    Newtonian gradient vanishes (rho = 1, the plug: I(L/2) = a (L/2)^2 / 2, the centre drop
+    a L/2 and, cavitated, the edge gradient a)."""
+    half, drop_cav = p[MR_LENGTH] / 2, p[MR_P_AMBIENT] - p[MR_P_CAVITATION]
+    a, _, _ = film_node(p, curve, np.cos(theta), np.sin(theta), y, z, 0.0, 0.0, current)
+    squeeze = a * half * half
+    excess = a * half - drop_cav
+    suction = excess * excess / a - squeeze if excess > 0 and a > 0 else -squeeze
+    return squeeze, suction
+
+
+@_jit
+def plug_limits(p, y, z, current, t, wt, fy, fz):
+    """Plug-limit forces F_0(e_j) (N) into fy, fz (shape (n,)) for the n velocity directions
+    e_j at 2 pi j / n of a journal at rest at (y, z) (m), coil at ``current`` (A): the
+    boundary of its film's friction set (docs/theory.md §8), ``ShortMRDamper.
+    plug_limit_forces`` of every direction at once.
+
+    At rest the film's plug gradient a(theta) does not depend on the direction, only which
+    half of the film squeezes: theta within pi/2 of e_j. So the loads of both sides are
+    integrated once per cell of a uniform grid of PLUG_CELLS n cells (Gauss rule t, wt on
+    [0, 1]), whose edges hold every half's ends, and each F_0(e_j) is a sum of cells (running
+    sums): n + PLUG_CELLS n Gauss nodes in all instead of a film force per direction."""
+    n = fy.size
+    cells = PLUG_CELLS * n
+    quarter = cells // 4
+    width = 2 * np.pi / cells
+    curve = law_curve(p, current)
+    # running sums over the cells of (squeeze, suction) load times (cos, sin)
+    sums = np.zeros((4, cells + 1))
+    for c in range(cells):
+        sq_c, sq_s, su_c, su_s = 0.0, 0.0, 0.0, 0.0
+        for g in range(t.size):
+            theta = (c + t[g]) * width
+            weight = wt[g] * width
+            squeeze, suction = _plug_loads(p, curve, theta, y, z, current)
+            cos, sin = np.cos(theta), np.sin(theta)
+            sq_c += weight * squeeze * cos
+            sq_s += weight * squeeze * sin
+            su_c += weight * suction * cos
+            su_s += weight * suction * sin
+        sums[0, c + 1] = sums[0, c] + sq_c
+        sums[1, c + 1] = sums[1, c] + sq_s
+        sums[2, c + 1] = sums[2, c] + su_c
+        sums[3, c + 1] = sums[3, c] + su_s
+    for j in range(n):
+        start = (PLUG_CELLS * j - quarter) % cells      # the squeeze half: 2 quarter cells
+        end = start + 2 * quarter
+        half_sums = np.empty(4)
+        for r in range(4):
+            if end <= cells:
+                half_sums[r] = sums[r, end] - sums[r, start]
+            else:
+                half_sums[r] = sums[r, cells] - sums[r, start] + sums[r, end - cells]
+        # squeeze loads over the squeeze half, suction loads over the rest of the circle
+        fy[j] = -p[MR_RADIUS] * (half_sums[0] + sums[2, cells] - half_sums[2])
+        fz[j] = -p[MR_RADIUS] * (half_sums[1] + sums[3, cells] - half_sums[3])
+
+
+_PLUG_RULE = tuple(np.ascontiguousarray(x) for x in (
+    (np.polynomial.legendre.leggauss(4)[0] + 1) / 2, np.polynomial.legendre.leggauss(4)[1] / 2))
+"""4-point Gauss rule on [0, 1] of each cell of :func:`plug_limits`: the loads are smooth in a
+cell but for the kinks of the tabulated laws; measured on the realistic rig (tabulated law and
+yield stress, 1 mm film) against a grid 8 times finer: 4.5e-8 at e = 0.9 c, 5e-11 at 0.3 c."""
+
+
+def plug_limit_forces(p, y, z, current, directions):
+    """Plug-limit forces (Fy, Fz), N, shape (directions,), of the directions 2 pi j /
+    directions of a journal at rest at (y, z) m, coil at ``current`` A (:func:`plug_limits`);
+    None for a state the kernel refuses (the caller's generic path then raises)."""
+    if check_state(p, y, z, 0.0, 0.0, current) != OK:
+        return None
+    fy, fz = np.empty(directions), np.empty(directions)
+    plug_limits(p, y, z, current, *_PLUG_RULE, fy, fz)
+    return fy, fz

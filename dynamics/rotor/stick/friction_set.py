@@ -18,6 +18,8 @@ import dataclasses
 
 import numpy as np
 
+from dynamics.film import kernel
+
 DIRECTIONS = 256
 """Velocity directions sampled around the circle. The gauge is refined by a parabola through
 the three samples about its maximum; its error falls like 1 / directions^3 (the support
@@ -56,6 +58,16 @@ class FrictionSet:
         angles = 2 * np.pi * np.arange(directions) / directions
         fy, fz = film.plug_limit_forces(y, z, angles, current)
         return cls(angles, np.array([fy, fz], dtype=float))
+
+    @classmethod
+    def of_kernel(cls, parameters, y, z, current, directions=DIRECTIONS):
+        """The friction set of a compiled damper (its kernel ``parameters``) with its journal
+        at (y, z) (m) and the coil at ``current`` (A), every direction in one compiled call
+        (:func:`dynamics.film.kernel.plug_limits`); None for a state the kernel refuses."""
+        limits = kernel.plug_limit_forces(parameters, y, z, current, directions)
+        if limits is None:
+            return None
+        return cls(2 * np.pi * np.arange(directions) / directions, np.array(limits))
 
     @property
     def resistance(self):

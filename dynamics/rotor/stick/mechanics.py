@@ -246,11 +246,17 @@ class RotorOnFilms:
         return (CompiledMode if self.runup._compiled is not None else Mode)(self, stuck)
 
     def friction_set(self, i, t, x):
-        """The friction set of support i with its journal at rest at state ``x``, time ``t``."""
+        """The friction set of support i with its journal at rest at state ``x``, time ``t``:
+        one compiled call for every direction when the damper compiles
+        (:meth:`FrictionSet.of_kernel`), else the damper's ``plug_limit_forces``."""
         y, z, _, _ = journal_motion(self.runup.rotor, x)
-        current = float(self.speed(t)[3])
-        return FrictionSet.of_film(self.runup.dampers[i], float(y[i]), float(z[i]), current,
-                                   self.directions)
+        y, z, current = float(y[i]), float(z[i]), float(self.speed(t)[3])
+        compiled = self.runup._compiled
+        if compiled is not None and compiled[1][i] == kernel.MR_DAMPER:
+            found = FrictionSet.of_kernel(compiled[2 + 2 * i], y, z, current, self.directions)
+            if found is not None:
+                return found
+        return FrictionSet.of_film(self.runup.dampers[i], y, z, current, self.directions)
 
     def set_key(self, i, t, x):
         """What the friction set of contact i depends on: its journal position (m) and the
