@@ -107,9 +107,10 @@ def test_campbell_writes_the_diagram(tmp_path):
 
 def test_a_crawling_run_is_a_failed_computation_naming_the_budget(tmp_path, capsys):
     # the pure Bingham film sticks from rest: the stiff solver crawls and hits the budget; that
-    # is a failed run (exit 1, partial samples kept), not a bad input (exit 2)
+    # is a failed run (exit 1, partial samples kept), not a bad input (exit 2). The whole
+    # quick run takes 1854 right-hand sides (issue 21's integrator): 1000 stops it halfway
     status = main(["simulate", "--quick", "-q", "--out", str(tmp_path), "--set",
-                   "damper.model=bingham", "--set", "integrator.max_rhs=2000",
+                   "damper.model=bingham", "--set", "integrator.max_rhs=1000",
                    "--set", "current.cases=high"])
     assert status == 1
     message = capsys.readouterr().err
@@ -117,7 +118,7 @@ def test_a_crawling_run_is_a_failed_computation_naming_the_budget(tmp_path, caps
     assert "case_2A.csv" in message and len(message.strip().splitlines()) == 1
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert not summary["cases"]["2A"]["complete"]
-    assert summary["cases"]["2A"]["rhs_evaluations"] > 2000
+    assert summary["cases"]["2A"]["rhs_evaluations"] > 1000
     assert read_csv(tmp_path / "case_2A.csv")["time_s"][-1] < 0.9
 
 

@@ -11,6 +11,8 @@ stopped one up to its last sample); saving it writes them, and the command exits
 
 import dataclasses
 import logging
+import multiprocessing
+import os
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -27,6 +29,7 @@ from mrcal.calibration.record import load_law
 from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_cases, build_law
 from mrcal.errors import ConfigError
 from mrcal.io.output import save_figure, write_csv, write_json
+from mrcal.io import interrupts, progress
 from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
 from mrcal.io.notebook import Displayed, inline
@@ -275,9 +278,11 @@ def simulate(study, law=None, options=SimulateOptions()):
                "cases": {}}
     cases, coil = {}, {}
     started = time.perf_counter()
-    for name, command in setup.currents.items():
-        current = command if setup.drive is None else coil_response(setup, command)
-        cases[name] = _run(study, setup, summary, cases, name, current)
+    currents = {name: command if setup.drive is None else coil_response(setup, command)
+                for name, command in setup.currents.items()}
+    outcomes = _integrate_concurrently(study, setup, currents)
+    for name, current in currents.items():
+        cases[name] = _run(study, setup, summary, cases, name, current, outcomes.get(name))
         summary["cases"][name] = cases[name].summary
         if setup.drive is not None:
             coil[name] = current.columns(cases[name].time)
@@ -288,19 +293,69 @@ def simulate(study, law=None, options=SimulateOptions()):
     return RunUps(study, cases, summary, coil)
 
 
-def _run(study, setup, summary, cases, name, current):
-    """The :class:`RunUpCase` of one case driven by ``current`` (raises RunStopped)."""
+def _run(study, setup, summary, cases, name, current, outcome=None):
+    """The :class:`RunUpCase` of one case driven by ``current`` (raises RunStopped), from its
+    ``outcome`` (:func:`_integrated`) when it was integrated already."""
+    outcome = outcome or _integrated(study, setup, name, current)
+    if outcome[0] == "stopped":
+        system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
+                       setup.min_film)
+        raise _stopped(study, summary, cases, name, system, *outcome[1:])
+    return outcome[1]
+
+
+def _integrated(study, setup, name, current):
+    """One case integrated and its outputs computed: ("done", RunUpCase), or ("stopped",
+    message, partial RunUpResult) when it stopped early (plain values, which a pool worker
+    returns whole)."""
     system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
                    setup.min_film)
     log.info("case %s: integrating %.3g s of run-up", name, setup.end_time)
     try:
         result = run_case(setup, system, name)
     except (FilmContactError, IntegrationFailure) as error:
-        raise _stopped(study, summary, cases, name, system, error) from error
+        return "stopped", _explained(study, error), error.partial
     columns = result.outputs(system)
     case = RunUpCase(name, columns, case_summary(columns, result))
     _log_case(case, result.wall_time)
-    return case
+    return "done", case
+
+
+_JOBS = {}   # the cases of the running pool: forked workers inherit them, nothing is pickled
+
+
+def _job_in_worker(name):
+    return _integrated(*_JOBS[name])
+
+
+def _worker_start():
+    interrupts.in_worker()
+    progress.set_enabled(False)      # the workers' bars would overwrite each other
+
+
+def _integrate_concurrently(study, setup, currents):
+    """``{name: outcome of _integrated}`` of the cases, integrated at the same time in forked
+    processes, one per case (at most two per core): each case is one thread of Python with its
+    compiled kernel, and they are independent. The cores are shared among them, so the cases
+    last about their sum over the cores whatever their lengths (one worker per core would
+    leave a core idle while the last case runs). ``{}`` (the caller integrates them in turn)
+    with one case or one core, without fork, or in a process that is itself a pool's worker
+    (a study's points already fill the cores)."""
+    cores = os.cpu_count() or 1
+    workers = min(len(currents), 2 * cores)
+    if (cores < 2 or workers < 2 or os.name != "posix"
+            or multiprocessing.parent_process() is not None):
+        return {}
+    _JOBS.clear()
+    _JOBS.update({name: (study, setup, name, current) for name, current in currents.items()})
+    try:
+        with interrupts.process_pool(workers, multiprocessing.get_context("fork"),
+                                     initializer=_worker_start) as pool:
+            with interrupts.deferred():
+                futures = {name: pool.submit(_job_in_worker, name) for name in currents}
+            return {name: future.result() for name, future in futures.items()}
+    finally:
+        _JOBS.clear()
 
 
 def _coil_summary(study, setup, summary, cases, coil):
@@ -337,11 +392,10 @@ def _explained(study, error):
     return f"{key}: {error}"
 
 
-def _stopped(study, summary, cases, name, system, error):
-    """The :class:`RunStopped` of a case that stopped: the cases so far, and the stopped one up
-    to its last sample, in ``partial``."""
-    message = _explained(study, error)
-    partial = error.partial
+def _stopped(study, summary, cases, name, system, message, partial):
+    """The :class:`RunStopped` of a case that stopped (``message``, its samples so far in the
+    RunUpResult ``partial``): the cases so far, and the stopped one up to its last sample, in
+    ``partial``."""
     columns, case = {}, {}
     if partial is not None and partial.time.size:
         columns = partial.outputs(system)
