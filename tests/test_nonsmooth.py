@@ -251,6 +251,64 @@ def test_the_plug_limit_is_the_damper_force_as_the_velocity_vanishes():
     assert np.all(-(fy * np.cos(angles) + fz * np.sin(angles)) > 0)
 
 
+def test_the_compiled_friction_set_is_the_converged_plug_limit():
+    # FrictionSet.of_kernel (kernel.plug_limits: the plug loads of both film sides integrated
+    # once per cell, each direction a sum of cells) against the damper's own plug-limit force
+    # per direction with four times its quadrature nodes (a converged reference computed
+    # another way) and against itself on a grid 8 times finer, for the paper's law and for a
+    # tabulated law with MRF-132DG's tabulated yield stress (whose kinks neither resolves)
+    import dataclasses
+
+    from dynamics.film.yield_stress import mrf_132dg
+    from test_kernel import saturating_table
+    paper = example.damper_example(model="bingham")
+    table = dataclasses.replace(paper, law=saturating_table(np.array([0.01, 0.03, 0.1, 0.25])),
+                                yield_stress=mrf_132dg())
+    for damper, current, bound in ((paper, 2.0, 1e-8), (table, 0.04, 1e-7)):
+        _, parameters, _ = damper.compiled_support()
+        dense = dataclasses.replace(damper, nodes=4 * damper.nodes)
+        for y, z in ((0.0, 0.0), (6e-4, -3e-4), (-8.5e-4, 1e-4)):
+            compiled = FrictionSet.of_kernel(parameters, y, z, current)
+            finer = FrictionSet.of_kernel(parameters, y, z, current, directions=8 * 256)
+            reference = FrictionSet.of_film(dense, y, z, current)
+            d = compiled.resistance
+            # measured: paper law 2.4e-10, tabulated 4.8e-9 (the per-direction force at the
+            # default nodes is 15 times further off, 7e-8, at e = 0.85 c); the finer grid 2.4e-10
+            assert np.max(np.abs(d / reference.resistance - 1)) < bound
+            assert np.max(np.abs(d / finer.resistance[::8] - 1)) < 1e-8
+    # a state the kernel refuses (h <= 0) is the caller's to report
+    assert FrictionSet.of_kernel(paper.compiled_support()[1], 1e-3, 0.0, 1.0) is None
+
+
+def test_a_compiled_mode_is_the_numpy_equations_with_the_constraint():
+    # RotorOnFilms.mode: one kernel call, then the projection; against the numpy path of the
+    # same equations (dynamics.rotor.rigid) and mechanics.constrained_acceleration
+    from dynamics.rotor.stick.mechanics import CompiledMode, constrained_acceleration
+    from dynamics.rotor.stick import RotorOnFilms
+    system = RotorOnFilms(example_runup())
+    rng = np.random.default_rng(3)
+    x = np.concatenate([rng.uniform(-2e-4, 2e-4, 4) * [1, 1, 1e-3, 1e-3],
+                        rng.uniform(-1e-2, 1e-2, 4) * [1, 1, 1e-3, 1e-3]])
+    t = 0.7
+    for stuck in (frozenset(), frozenset({0}), frozenset({1}), frozenset({0, 1})):
+        mode = system.mode(stuck)
+        assert isinstance(mode, CompiledMode)
+        numpy_free = system.acceleration(np.array([t]), x[:, None], mode.slipping)[:, 0]
+        expected = np.concatenate([x[4:], constrained_acceleration(system, stuck, numpy_free)])
+        scale = np.max(np.abs(numpy_free))
+        # the kernel and numpy sum the same terms in another order: rounding (measured 1e-16)
+        np.testing.assert_allclose(mode.rhs(t, x), expected, rtol=0, atol=1e-12 * scale)
+        both = mode.rhs(t, np.column_stack([x, 2 * x]))
+        np.testing.assert_array_equal(both[:, 0], mode.rhs(t, x))
+        if stuck:
+            lam = mode.hold_forces(t, x)
+            # held: the journals' accelerations vanish (T_i q'' = 0) under free + M^-1 A^T lam
+            held = mode.rhs(t, x)[4:]
+            for i in stuck:
+                assert np.max(np.abs(system.maps[i] @ held)) < 1e-12 * scale
+            assert lam.shape == (len(stuck), 2)
+
+
 # --------------------------------------------------------------------------- the rotor
 
 
