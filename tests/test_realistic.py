@@ -5,8 +5,8 @@ top-speed hold) each hold with at least a third of their bound left (the margin)
 nominal imbalance and at +-10 % of it.
 
 The default run checks the design's premise on a quick calibration (about 15 s) and the honest
-texts (the fluid caveat, the saved viscosity); the run-ups (a 25 s calibration, then about 15 s
-of CPU per set of three exact Bingham run-ups) are marked slow.
+texts (the fluid caveat, the saved viscosity); the run-ups (a 15 s calibration, then about 7 s
+of CPU per set of three exact Bingham run-ups, integrated at the same time) are marked slow.
 """
 
 from pathlib import Path
@@ -39,6 +39,12 @@ def test_the_realistic_rig_is_the_documented_design():
     assert fluid_viscosity(study) == MRF_132DG_VISCOSITY       # the fluid's own viscosity
     sweep, clearance = study.si("sweep"), study.si("damper")["clearance"]
     assert sweep["film_min"] < clearance < sweep["film_max"]     # inside the calibrated films
+    # the calibration at the run-ups' resolution (the file's [sweep]: measured to move B by
+    # 7.6e-4 and the margins by 0.012 at most): six positions, the rows up to 0.25 A that the
+    # 3-40 mA law rests on, and 1 A and 2 A for the figures and the saturation argument
+    from mrcal.config.schema.magnetics import sweep_of
+    assert sweep_of(study).solved_currents == (0.01, 0.03, 0.1, 0.25, 1.0, 2.0)
+    assert sweep["positions"] == 6
     # the paper rig stays the default
     assert mrcal.Study.default().si("damper")["model"] == "bilinear"
 
