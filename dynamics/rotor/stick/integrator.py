@@ -451,12 +451,24 @@ class StickSlipIntegration:
         stuck = np.zeros((nc, m), dtype=bool)
         hold = np.full((nc, 2, m), np.nan)
         for stuck_set in set(self._stuck_rec) - {frozenset()}:
-            columns = np.array([s == stuck_set for s in self._stuck_rec])
+            columns = np.flatnonzero([s == stuck_set for s in self._stuck_rec])
             mode = self._mode(stuck_set)
-            lam = mode.hold_forces(times[columns], states[:, columns])
+            stuck[mode.order, columns[:, None]] = True
+            try:
+                lam = mode.hold_forces(times[columns], states[:, columns])
+            except DynamicsError:       # a sample the films refuse (a stopped run's last):
+                lam = np.stack([self._hold_or_nan(mode, times[c], states[:, c])
+                                for c in columns], axis=-1)       # NaN there, kept elsewhere
             for k, i in enumerate(mode.order):
-                stuck[i, columns], hold[i][:, columns] = True, lam[k]
+                hold[i][:, columns] = lam[k]
         return stuck, hold
+
+    @staticmethod
+    def _hold_or_nan(mode, t, x):
+        try:
+            return mode.hold_forces(np.array([t]), x[:, None])[..., 0]
+        except DynamicsError:
+            return np.full((len(mode.order), 2), np.nan)
 
     def result(self, complete=True):
         """The samples recorded so far as a :class:`StickSlipResult`."""
