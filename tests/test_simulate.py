@@ -141,3 +141,20 @@ def test_an_invalid_state_during_integration_is_not_a_bad_input():
         integrate(system, 0.5, IntegratorSettings(method="RK45"))
     assert info.value.field is None and "state became invalid" in str(info.value)
     assert not info.value.partial.complete and info.value.partial.time[-1] < 0.5
+
+
+def test_cases_integrated_at_the_same_time_equal_those_integrated_in_turn(monkeypatch):
+    # the forked workers run the same arithmetic on the same inputs: equal to the last bit
+    import mrcal
+    from mrcal.stages import simulate as stage
+    study = mrcal.Study.default()
+    options = stage.SimulateOptions(quick=True)
+    together = stage.simulate(study, options=options)
+    assert len(together) == 3
+    monkeypatch.setattr(stage, "_integrate_concurrently", lambda *args: {})
+    in_turn = stage.simulate(study, options=options)
+    for name, case in in_turn.items():
+        assert together[name].columns.keys() == case.columns.keys()
+        for key, column in case.columns.items():
+            np.testing.assert_array_equal(together[name].columns[key], column)
+    assert together.summary["findings"] == in_turn.summary["findings"]
