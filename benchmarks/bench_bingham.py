@@ -9,7 +9,7 @@ the right-hand sides, the stick/slip events and the peaks of both (relative diff
 times are given because the machine is usually shared: the ratio of CPU times is the measure.
 
 Run by hand:  python benchmarks/bench_bingham.py [--calibration calibration.json]
-              [--only paper|realistic]   (about 3 minutes with the realistic calibration)
+              [--only paper|realistic]   (about a minute with the realistic calibration)
 """
 
 import argparse
@@ -63,7 +63,7 @@ def main(argv=None):
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calibration", type=Path, help="calibration.json of the realistic rig "
-                        "(default: calibrate it here, about 25 s)")
+                        "(default: calibrate it here, about 15 s)")
     parser.add_argument("--only", choices=("paper", "realistic"))
     args = parser.parse_args(argv)
     ratios = {}
