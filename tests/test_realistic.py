@@ -40,11 +40,11 @@ def test_the_realistic_rig_is_the_documented_design():
     sweep, clearance = study.si("sweep"), study.si("damper")["clearance"]
     assert sweep["film_min"] < clearance < sweep["film_max"]     # inside the calibrated films
     # the calibration at the run-ups' resolution (the file's [sweep]: measured to move B by
-    # 7.6e-4 and the margins by 0.012 at most): six positions, the rows up to 0.25 A that the
+    # 1.1e-3 and the margins by 0.007 at most): five positions, the rows up to 0.25 A that the
     # 3-40 mA law rests on, and 1 A and 2 A for the figures and the saturation argument
     from mrcal.config.schema.magnetics import sweep_of
     assert sweep_of(study).solved_currents == (0.01, 0.03, 0.1, 0.25, 1.0, 2.0)
-    assert sweep["positions"] == 6
+    assert sweep["positions"] == 5
     # the paper rig stays the default
     assert mrcal.Study.default().si("damper")["model"] == "bilinear"
 
