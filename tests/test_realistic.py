@@ -130,7 +130,7 @@ def test_every_finding_holds_with_a_third_of_its_bound_left(nominal):
     assert set(margins) == set(example.FINDINGS)
     # measured (nominal): Campbell 0.48 (the peak 5.2 % above 198.5 rad/s), amplitude 0.67,
     # force 0.70 (1.70 at the top-speed hold), control band 0.97, band against the high peak
-    # 7.6, control overall 0.58, away 0.995, backward 0.63
+    # 7.6, control overall 0.58, away 0.996, backward 0.63
     low = {k: m for k, m in margins.items() if not m >= MARGIN}
     assert not low, f"findings with less than a third of their bound left: {low}"
     assert set(verdicts[k] for k in example.FINDINGS) == {"holds"}
@@ -149,7 +149,7 @@ def test_the_report_states_every_finding_with_its_margin(nominal, tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("scale", [0.9, 1.1])
 def test_ten_percent_on_the_imbalance_keeps_every_margin(law, scale):
-    # measured: the worst margin is the Campbell one, 0.480 at 0.9 and 0.469 at 1.1 (nominal
+    # measured: the worst margin is the Campbell one, 0.482 at 0.9 and 0.471 at 1.1 (nominal
     # 0.482); the force margin moves most, 0.78 and 0.64
     e = realistic().si("rotor")["eccentricity"]
     study = realistic(**{"rotor.eccentricity_um": scale * e * 1e6})

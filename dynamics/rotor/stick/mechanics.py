@@ -113,9 +113,9 @@ class Mode:
 class CompiledMode(Mode):
     """:class:`Mode` of a :class:`RotorOnFilms` on compiled dampers: at one time the right-hand
     side is one call of :func:`dynamics.film.kernel.rotor_rhs` with the stuck supports as
-    NO_DAMPER, then the constraint's projection; equal to the generic mode's arithmetic (the
-    same calls in the same order), without its Python layers. A state the kernel refuses takes
-    the generic path, which raises with its message."""
+    NO_DAMPER, then the constraint's projection; the numpy equations of the generic mode to
+    rounding (tests/test_nonsmooth.py), without their Python layers. A state the kernel refuses
+    takes the generic path, which raises with its message."""
 
     def __init__(self, system, stuck):
         super().__init__(system, stuck)
@@ -199,15 +199,8 @@ class RotorOnFilms:
 
     def acceleration(self, t, x, slipping):
         """q'' (shape (4,) or (4, m)) with the film forces of the ``slipping`` contacts (bool
-        per contact); ``t`` a float or, for m states, an array of shape (m,).
-
-        At one time with compiled dampers (``RunUp._compiled``) this is one call of the
-        compiled right-hand side (:func:`dynamics.film.kernel.rotor_rhs`), a stuck support
-        entering as NO_DAMPER; it equals the numpy equations below to rounding."""
-        if self.runup._compiled is not None and np.ndim(t) == 0:
-            compiled = self._compiled_acceleration(float(t), x, slipping)
-            if compiled is not None:
-                return compiled
+        per contact); ``t`` a float or, for m states, an array of shape (m,): the numpy
+        equations of :mod:`dynamics.rotor.rigid` (the compiled path is :class:`CompiledMode`)."""
         rotor = self.runup.rotor
         y, z, _, _ = journal_motion(rotor, x)
         k = self._stiffness.reshape((-1,) + (1,) * (np.ndim(x) - 1))
@@ -218,28 +211,6 @@ class RotorOnFilms:
         if np.ndim(x) == 2 and imbalance.ndim == 1:
             imbalance = imbalance[:, None]
         return acceleration(rotor, x, omega, epsilon, generalized + imbalance)
-
-    def _compiled_acceleration(self, t, x, slipping):
-        """``acceleration`` at one time by the compiled right-hand side; None on a bad state
-        (the numpy path then raises with its message)."""
-        rotor, kinds, p1, rule1, p2, rule2 = self.runup._compiled
-        kinds = self._kinds(kinds, slipping)
-        x = np.asarray(x, dtype=float)
-        states = np.ascontiguousarray(x.reshape(2 * self.n_dof, -1))
-        out = np.empty_like(states)
-        if kernel.rotor_rhs(rotor, kinds, p1, rule1, p2, rule2, *_profiles(self.runup, t),
-                            states, out) != kernel.OK:
-            return None
-        return out[self.n_dof:].reshape((self.n_dof,) + x.shape[1:])
-
-    def _kinds(self, kinds, slipping):
-        """The kernel's support kinds with the stuck supports as NO_DAMPER (kept per set)."""
-        cache = self.__dict__.setdefault("_kinds_of", {})
-        key = tuple(bool(s) for s in slipping)
-        found = cache.get(key)
-        if found is None:
-            found = cache[key] = np.where(slipping, kinds, kernel.NO_DAMPER)
-        return found
 
     def mode(self, stuck):
         """The :class:`Mode` of the stuck set ``stuck``: compiled when the dampers are."""
