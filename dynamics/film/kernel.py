@@ -347,7 +347,7 @@ def plug_limits(p, y, z, current, t, wt, fy, fz):
     half of the film squeezes: theta within pi/2 of e_j. So the loads of both sides are
     integrated once per cell of a uniform grid of PLUG_CELLS n cells (Gauss rule t, wt on
     [0, 1]), whose edges hold every half's ends, and each F_0(e_j) is a sum of cells (running
-    sums): n + PLUG_CELLS n Gauss nodes in all instead of a film force per direction."""
+    sums): PLUG_CELLS n t.size node evaluations in all instead of a film force per direction."""
     n = fy.size
     cells = PLUG_CELLS * n
     quarter = cells // 4
@@ -384,8 +384,8 @@ def plug_limits(p, y, z, current, t, wt, fy, fz):
         fz[j] = -p[MR_RADIUS] * (half_sums[1] + sums[3, cells] - half_sums[3])
 
 
-_PLUG_RULE = tuple(np.ascontiguousarray(x) for x in (
-    (np.polynomial.legendre.leggauss(4)[0] + 1) / 2, np.polynomial.legendre.leggauss(4)[1] / 2))
+_GAUSS = np.polynomial.legendre.leggauss(4)
+_PLUG_RULE = ((_GAUSS[0] + 1) / 2, _GAUSS[1] / 2)
 """4-point Gauss rule on [0, 1] of each cell of :func:`plug_limits`: the loads are smooth in a
 cell but for the kinks of the tabulated laws; measured on the realistic rig (tabulated law and
 yield stress, 1 mm film) against a grid 8 times finer: 4.5e-8 at e = 0.9 c, 5e-11 at 0.3 c."""

@@ -333,6 +333,20 @@ def _worker_start():
     progress.set_enabled(False)      # the workers' bars would overwrite each other
 
 
+def _load_kernels(setup, current):
+    """Load the compiled kernels of a case (its first step and outputs) in this process
+    before it forks: the workers inherit them, where with a cold numba cache each would
+    compile its own (20 s of CPU each)."""
+    system = RunUp(setup.rotor, (setup.damper, setup.damper), setup.speed, current,
+                   setup.min_film)
+    try:
+        run = integration(system, setup.settings, setup.end_time)
+        run.advance_to(1e-9)              # the first step: right-hand side and Jacobian
+        run.result().outputs(system)
+    except (FilmContactError, IntegrationFailure):
+        pass                              # the case's worker meets it again and reports it
+
+
 def _integrate_concurrently(study, setup, currents):
     """``{name: outcome of _integrated}`` of the cases, integrated at the same time in forked
     processes, one per case (at most two per core): each case is one thread of Python with its
@@ -346,6 +360,7 @@ def _integrate_concurrently(study, setup, currents):
     if (cores < 2 or workers < 2 or os.name != "posix"
             or multiprocessing.parent_process() is not None):
         return {}
+    _load_kernels(setup, next(iter(currents.values())))
     _JOBS.clear()
     _JOBS.update({name: (study, setup, name, current) for name, current in currents.items()})
     try:
