@@ -195,6 +195,30 @@ def bilinear_point_mass(damper, kappa, m, f0, w, t_end, times):
     return solution.y[0]
 
 
+def test_a_stopped_run_keeps_its_samples_when_the_films_refuse_one():
+    # the hold forces of the samples are found at the end (StickSlipIntegration.result); a
+    # sample the films refuse (a stopped run's last, past contact) gets NaN there, the others
+    # their values: the partial result is never lost
+    from dynamics.errors import FilmContactError
+    settings = IntegratorSettings(record_interval=1e-2, max_rhs=10**5)
+    system = PointMass(1.0, CoulombFilm(5.0), 4.0, 10.0)
+    run = StickSlipIntegration(None, settings, 0.2, np.zeros(4), mechanics=system)
+    run.advance_to(0.2)
+    refused = run.result().time[3]
+    acceleration = system.acceleration
+
+    def refusing(t, x, slipping):
+        if np.any(np.asarray(t) == refused):
+            raise FilmContactError("film closed")
+        return acceleration(t, x, slipping)
+    system.acceleration = refusing
+    result = run.result()
+    hold = result.hold_force[0, 0]
+    assert np.isnan(hold[3]) and result.stuck[0, 3]
+    keep = np.arange(hold.size) != 3
+    np.testing.assert_allclose(hold[keep], -4.0 * np.cos(10.0 * result.time[keep]), atol=1e-12)
+
+
 @pytest.mark.slow
 def test_a_mass_on_a_bingham_film_is_the_limit_of_the_bilinear_film():
     # the journal of the example damper (1 A: a 9.2 N plug limit centred) as a 1 kg mass under
@@ -296,7 +320,7 @@ def test_a_compiled_mode_is_the_numpy_equations_with_the_constraint():
         numpy_free = system.acceleration(np.array([t]), x[:, None], mode.slipping)[:, 0]
         expected = np.concatenate([x[4:], constrained_acceleration(system, stuck, numpy_free)])
         scale = np.max(np.abs(numpy_free))
-        # the kernel and numpy sum the same terms in another order: rounding (measured 1e-16)
+        # the kernel and numpy may sum the same terms in another order (measured: equal here)
         np.testing.assert_allclose(mode.rhs(t, x), expected, rtol=0, atol=1e-12 * scale)
         both = mode.rhs(t, np.column_stack([x, 2 * x]))
         np.testing.assert_array_equal(both[:, 0], mode.rhs(t, x))
