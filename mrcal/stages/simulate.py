@@ -6,7 +6,8 @@ transmitted force, critical speeds, the paper's findings (dynamics.example.FINDI
 numbers, margins and verdicts) and figures like the paper's figures 11,
 13-18 plus an overlay of the cases. If the film closes or the solver stalls or fails,
 :func:`simulate` raises :class:`RunStopped`, whose ``partial`` holds the cases so far (the
-stopped one up to its last sample); saving it writes them, and the command exits 1.
+stopped one up to its last sample); saving it writes them, and the command exits 1. The cases
+are integrated at the same time in forked processes (:func:`_integrate_concurrently`).
 """
 
 import dataclasses
