@@ -5,8 +5,8 @@ top-speed hold) each hold with at least a third of their bound left (the margin)
 nominal imbalance and at +-10 % of it.
 
 The default run checks the design's premise on a quick calibration (about 15 s) and the honest
-texts (the fluid caveat, the saved viscosity); the run-ups (a 25 s calibration, then about 15 s
-of CPU per set of three exact Bingham run-ups) are marked slow.
+texts (the fluid caveat, the saved viscosity); the run-ups (a 15 s calibration, then about 7 s
+of CPU per set of three exact Bingham run-ups, integrated at the same time) are marked slow.
 """
 
 from pathlib import Path
@@ -39,6 +39,12 @@ def test_the_realistic_rig_is_the_documented_design():
     assert fluid_viscosity(study) == MRF_132DG_VISCOSITY       # the fluid's own viscosity
     sweep, clearance = study.si("sweep"), study.si("damper")["clearance"]
     assert sweep["film_min"] < clearance < sweep["film_max"]     # inside the calibrated films
+    # the calibration at the run-ups' resolution (the file's [sweep]: measured to move B by
+    # 1.1e-3 and the margins by 0.007 at most): five positions, the rows up to 0.25 A that the
+    # 3-40 mA law rests on, and 1 A and 2 A for the figures and the saturation argument
+    from mrcal.config.schema.magnetics import sweep_of
+    assert sweep_of(study).solved_currents == (0.01, 0.03, 0.1, 0.25, 1.0, 2.0)
+    assert sweep["positions"] == 5
     # the paper rig stays the default
     assert mrcal.Study.default().si("damper")["model"] == "bilinear"
 
@@ -125,7 +131,7 @@ def test_every_finding_holds_with_a_third_of_its_bound_left(nominal):
     assert set(margins) == set(FINDINGS)
     # measured (nominal): Campbell 0.48 (the peak 5.2 % above 198.5 rad/s), amplitude 0.67,
     # force 0.70 (1.70 at the top-speed hold), control band 0.97, band against the high peak
-    # 7.6, control overall 0.58, away 0.995, backward 0.63
+    # 7.6, control overall 0.58, away 0.996, backward 0.63
     low = {k: m for k, m in margins.items() if not m >= MARGIN}
     assert not low, f"findings with less than a third of their bound left: {low}"
     assert set(verdicts[k] for k in FINDINGS) == {"holds"}
@@ -144,7 +150,7 @@ def test_the_report_states_every_finding_with_its_margin(nominal, tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("scale", [0.9, 1.1])
 def test_ten_percent_on_the_imbalance_keeps_every_margin(law, scale):
-    # measured: the worst margin is the Campbell one, 0.480 at 0.9 and 0.469 at 1.1 (nominal
+    # measured: the worst margin is the Campbell one, 0.482 at 0.9 and 0.471 at 1.1 (nominal
     # 0.482); the force margin moves most, 0.78 and 0.64
     e = realistic().si("rotor")["eccentricity"]
     study = realistic(**{"rotor.eccentricity_um": scale * e * 1e6})

@@ -107,9 +107,10 @@ def test_campbell_writes_the_diagram(tmp_path):
 
 def test_a_crawling_run_is_a_failed_computation_naming_the_budget(tmp_path, capsys):
     # the pure Bingham film sticks from rest: the stiff solver crawls and hits the budget; that
-    # is a failed run (exit 1, partial samples kept), not a bad input (exit 2)
+    # is a failed run (exit 1, partial samples kept), not a bad input (exit 2). The whole
+    # quick run takes 1854 right-hand sides (issue 21's integrator): 1000 stops it halfway
     status = main(["simulate", "--quick", "-q", "--out", str(tmp_path), "--set",
-                   "damper.model=bingham", "--set", "integrator.max_rhs=2000",
+                   "damper.model=bingham", "--set", "integrator.max_rhs=1000",
                    "--set", "current.cases=high"])
     assert status == 1
     message = capsys.readouterr().err
@@ -117,7 +118,7 @@ def test_a_crawling_run_is_a_failed_computation_naming_the_budget(tmp_path, caps
     assert "case_high.csv" in message and len(message.strip().splitlines()) == 1
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert not summary["cases"]["high"]["complete"]
-    assert summary["cases"]["high"]["rhs_evaluations"] > 2000
+    assert summary["cases"]["high"]["rhs_evaluations"] > 1000
     assert read_csv(tmp_path / "case_high.csv")["time_s"][-1] < 0.9
 
 
@@ -140,3 +141,20 @@ def test_an_invalid_state_during_integration_is_not_a_bad_input():
         integrate(system, 0.5, IntegratorSettings(method="RK45"))
     assert info.value.field is None and "state became invalid" in str(info.value)
     assert not info.value.partial.complete and info.value.partial.time[-1] < 0.5
+
+
+def test_cases_integrated_at_the_same_time_equal_those_integrated_in_turn(monkeypatch):
+    # the forked workers run the same arithmetic on the same inputs: equal to the last bit
+    import mrcal
+    from mrcal.stages import simulate as stage
+    study = mrcal.Study.default()
+    options = stage.SimulateOptions(quick=True)
+    together = stage.simulate(study, options=options)
+    assert len(together) == 3
+    monkeypatch.setattr(stage, "_integrate_concurrently", lambda *args: {})
+    in_turn = stage.simulate(study, options=options)
+    for name, case in in_turn.items():
+        assert together[name].columns.keys() == case.columns.keys()
+        for key, column in case.columns.items():
+            np.testing.assert_array_equal(together[name].columns[key], column)
+    assert together.summary["findings"] == in_turn.summary["findings"]

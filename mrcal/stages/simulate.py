@@ -6,11 +6,14 @@ transmitted force, critical speeds, the paper's findings (mrcal.report.findings.
 numbers, margins and verdicts) and figures like the paper's figures 11,
 13-18 plus an overlay of the cases. If the film closes or the solver stalls or fails,
 :func:`simulate` raises :class:`RunStopped`, whose ``partial`` holds the cases so far (the
-stopped one up to its last sample); saving it writes them, and the command exits 1.
+stopped one up to its last sample); saving it writes them, and the command exits 1. The cases
+are integrated at the same time in forked processes (:func:`_integrate_concurrently`).
 """
 
 import dataclasses
 import logging
+import multiprocessing
+import os
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -28,6 +31,7 @@ from mrcal.config.schema.dynamics import QUICK_TIME_SCALE, build_scenario
 from mrcal.config.schema.magnetics import asks_for_nonlinear_magnetics
 from mrcal.errors import ConfigError
 from mrcal.io.output import save_figure, write_csv, write_json
+from mrcal.io import interrupts, progress
 from mrcal.io.progress import bar
 from mrcal.io.folder import result_folder
 from mrcal.io.notebook import Displayed, inline
@@ -315,10 +319,12 @@ def run_scenario(scenario, study):
                "critical_speeds": critical_speeds(scenario), "cases": {}}
     cases, coil = {}, {}
     started = time.perf_counter()
-    for role, case in scenario.cases.items():
-        command = case.profile
-        current = command if scenario.drive is None else coil_response(scenario, command)
-        cases[role] = _run(study, scenario, summary, cases, role, current)
+    currents = {role: case.profile if scenario.drive is None
+                else coil_response(scenario, case.profile)
+                for role, case in scenario.cases.items()}
+    outcomes = _integrate_concurrently(study, scenario, currents)
+    for role, current in currents.items():
+        cases[role] = _run(study, scenario, summary, cases, role, current, outcomes.get(role))
         summary["cases"][role] = cases[role].summary
         if scenario.drive is not None:
             coil[role] = current.columns(cases[role].time)
@@ -329,20 +335,88 @@ def run_scenario(scenario, study):
     return RunUps(study, scenario, cases, summary, coil)
 
 
-def _run(study, scenario, summary, cases, name, current):
-    """The :class:`RunUpCase` of one case driven by ``current`` (raises RunStopped)."""
-    system = RunUp(scenario.rotor, (scenario.damper, scenario.damper), scenario.speed, current,
-                   scenario.min_film)
+def _run(study, scenario, summary, cases, name, current, outcome=None):
+    """The :class:`RunUpCase` of one case driven by ``current`` (raises RunStopped), from its
+    ``outcome`` (:func:`_integrated`) when it was integrated already."""
+    outcome = outcome or _integrated(study, scenario, name, current)
+    if outcome[0] == "stopped":
+        raise _stopped(study, scenario, summary, cases, name, _system(scenario, current),
+                       *outcome[1:])
+    return outcome[1]
+
+
+def _system(scenario, current):
+    """The run-up of the scenario's rotor on its two dampers, driven by ``current``."""
+    return RunUp(scenario.rotor, (scenario.damper, scenario.damper), scenario.speed, current,
+                 scenario.min_film)
+
+
+def _integrated(study, scenario, name, current):
+    """One case integrated and its outputs computed: ("done", RunUpCase), or ("stopped",
+    message, partial RunUpResult) when it stopped early (plain values, which a pool worker
+    returns whole)."""
+    system = _system(scenario, current)
     log.info("case %s: integrating %.3g s of run-up", name, scenario.end_time)
     try:
         result = run_case(scenario, system, name)
     except (FilmContactError, IntegrationFailure) as error:
-        raise _stopped(study, scenario, summary, cases, name, system, error) from error
+        return "stopped", _explained(study, scenario, error), error.partial
     columns = result.outputs(system)
     label = scenario.labels.get(name, name)
     case = RunUpCase(name, columns, case_summary(columns, result), label)
     _log_case(case, result.wall_time)
-    return case
+    return "done", case
+
+
+_JOBS = {}   # the cases of the running pool: forked workers inherit them, nothing is pickled
+
+
+def _job_in_worker(name):
+    return _integrated(*_JOBS[name])
+
+
+def _worker_start():
+    interrupts.in_worker()
+    progress.set_enabled(False)      # the workers' bars would overwrite each other
+
+
+def _load_kernels(scenario, current):
+    """Load the compiled kernels of a case (its first step and outputs) in this process
+    before it forks: the workers inherit them, where with a cold numba cache each would
+    compile its own (20 s of CPU each)."""
+    system = _system(scenario, current)
+    try:
+        run = integration(system, scenario.settings, scenario.end_time)
+        run.advance_to(1e-9)              # the first step: right-hand side and Jacobian
+        run.result().outputs(system)
+    except (FilmContactError, IntegrationFailure):
+        pass                              # the case's worker meets it again and reports it
+
+
+def _integrate_concurrently(study, scenario, currents):
+    """``{name: outcome of _integrated}`` of the cases, integrated at the same time in forked
+    processes, one per case (at most two per core): each case is one thread of Python with its
+    compiled kernel, and they are independent. The cores are shared among them, so the cases
+    last about their sum over the cores whatever their lengths (one worker per core would
+    leave a core idle while the last case runs). ``{}`` (the caller integrates them in turn)
+    with one case or one core, without fork, or in a process that is itself a pool's worker
+    (a study's points already fill the cores)."""
+    cores = os.cpu_count() or 1
+    workers = min(len(currents), 2 * cores)
+    if (cores < 2 or workers < 2 or os.name != "posix"
+            or multiprocessing.parent_process() is not None):
+        return {}
+    _load_kernels(scenario, next(iter(currents.values())))
+    _JOBS.clear()
+    _JOBS.update({name: (study, scenario, name, current) for name, current in currents.items()})
+    try:
+        with interrupts.process_pool(workers, multiprocessing.get_context("fork"),
+                                     initializer=_worker_start) as pool:
+            with interrupts.deferred():
+                futures = {name: pool.submit(_job_in_worker, name) for name in currents}
+            return {name: future.result() for name, future in futures.items()}
+    finally:
+        _JOBS.clear()
 
 
 def _coil_summary(study, scenario, summary, cases, coil):
@@ -380,11 +454,10 @@ def _explained(study, scenario, error):
     return f"{key}: {error}"
 
 
-def _stopped(study, scenario, summary, cases, name, system, error):
-    """The :class:`RunStopped` of a case that stopped: the cases so far, and the stopped one up
-    to its last sample, in ``partial``."""
-    message = _explained(study, scenario, error)
-    partial = error.partial
+def _stopped(study, scenario, summary, cases, name, system, message, partial):
+    """The :class:`RunStopped` of a case that stopped (``message``, its samples so far in the
+    RunUpResult ``partial``): the cases so far, and the stopped one up to its last sample, in
+    ``partial``."""
     columns, case = {}, {}
     if partial is not None and partial.time.size:
         columns = partial.outputs(system)

@@ -12,7 +12,11 @@ is v_i = T_i q' with constant maps T_i (2 x n_dof). It provides
 - ``friction_set(i, t, x)``: the :class:`FrictionSet` of contact i at rest at x;
 - ``check(t, x)``: raises when the state is not admissible (film contact).
 
-:class:`RotorOnFilms` is the rigid rotor of a :class:`dynamics.rotor.runup.RunUp` on its films.
+A system may also provide ``mode(stuck)``, the :class:`Mode` of a stuck set (the integrator
+asks for one per set and keeps it); without it the integrator builds the generic :class:`Mode`.
+
+:class:`RotorOnFilms` is the rigid rotor of a :class:`dynamics.rotor.runup.RunUp` on its films;
+its modes (:class:`CompiledMode`) are one compiled call per right-hand side.
 """
 
 import numpy as np
@@ -74,6 +78,84 @@ def velocity_change(system, stuck, contact_velocity):
                                                         contact_velocity)
 
 
+class Mode:
+    """The motion of a system with the journals of one stuck set held at rest.
+
+    Parameters
+    ----------
+    system : object
+        The system (the interface of this module).
+    stuck : frozenset of int
+        The contacts held at rest.
+    """
+
+    def __init__(self, system, stuck):
+        self.system, self.stuck = system, frozenset(stuck)
+        self.order = sorted(self.stuck)
+        self.slipping = np.array([i not in self.stuck for i in range(system.n_contacts)])
+
+    def free(self, t, x):
+        """q'' without the stuck journals' films (their hold forces not yet applied), shape
+        (n_dof,) or (n_dof, m); ``t`` a float or an array of m times (s)."""
+        return self.system.acceleration(t, x, self.slipping)
+
+    def rhs(self, t, x):
+        """dx/dt with the stuck journals held at rest, x of shape (2 n_dof,) or (2 n_dof, m)."""
+        n = self.system.n_dof
+        free = self.free(t, x)
+        return np.concatenate([x[n:], constrained_acceleration(self.system, self.stuck, free)])
+
+    def hold_forces(self, t, x):
+        """Film forces holding the stuck journals at rest, N, shape (len(stuck), 2[, m])."""
+        return hold_forces(self.system, self.stuck, self.free(t, x))
+
+
+class CompiledMode(Mode):
+    """:class:`Mode` of a :class:`RotorOnFilms` on compiled dampers: at one time the right-hand
+    side is one call of :func:`dynamics.film.kernel.rotor_rhs` with the stuck supports as
+    NO_DAMPER, then the constraint's projection; the numpy equations of the generic mode to
+    rounding (tests/test_nonsmooth.py), without their Python layers. A state the kernel refuses
+    takes the generic path, which raises with its message."""
+
+    def __init__(self, system, stuck):
+        super().__init__(system, stuck)
+        rotor, kinds, p1, rule1, p2, rule2 = system.runup._compiled
+        self._arguments = (rotor, np.where(self.slipping, kinds, kernel.NO_DAMPER), p1, rule1,
+                           p2, rule2)
+        self._constraint = _constraint(system, self.stuck) if self.stuck else None
+        self._locked = bool(self.stuck) and 2 * len(self.stuck) >= system.n_dof
+
+    def _derivative(self, t, x):
+        """The kernel's dx/dt of x, shape (2 n_dof, m), or None on a state it refuses."""
+        states = np.ascontiguousarray(x.reshape(2 * self.system.n_dof, -1))
+        out = np.empty_like(states)
+        if kernel.rotor_rhs(*self._arguments, *_profiles(self.system.runup, t), states,
+                            out) != kernel.OK:
+            return None
+        return out
+
+    def free(self, t, x):
+        if np.ndim(t) == 0:
+            out = self._derivative(float(t), x)
+            if out is not None:
+                n = self.system.n_dof
+                return out[n:].reshape((n,) + np.shape(x)[1:])
+        return super().free(t, x)
+
+    def rhs(self, t, x):
+        out = self._derivative(t, x)
+        if out is None:
+            return super().rhs(t, x)
+        n = self.system.n_dof
+        if self._locked:                # every coordinate locked: at rest exactly
+            out[n:] = 0.0
+        elif self._constraint is not None:
+            a, inverse, m_inv_at = self._constraint
+            free = out[n:].reshape((n,) + np.shape(x)[1:])
+            out[n:] = (free - m_inv_at @ (inverse @ (a @ free))).reshape(n, -1)
+        return out.reshape(np.shape(x))
+
+
 class RotorOnFilms:
     """The rigid rotor of a run-up on its films, as a system with sticking journals.
 
@@ -117,15 +199,8 @@ class RotorOnFilms:
 
     def acceleration(self, t, x, slipping):
         """q'' (shape (4,) or (4, m)) with the film forces of the ``slipping`` contacts (bool
-        per contact); ``t`` a float or, for m states, an array of shape (m,).
-
-        At one time with compiled dampers (``RunUp._compiled``) this is one call of the
-        compiled right-hand side (:func:`dynamics.film.kernel.rotor_rhs`), a stuck support
-        entering as NO_DAMPER; it equals the numpy equations below to rounding."""
-        if self.runup._compiled is not None and np.ndim(t) == 0:
-            compiled = self._compiled_acceleration(float(t), x, slipping)
-            if compiled is not None:
-                return compiled
+        per contact); ``t`` a float or, for m states, an array of shape (m,): the numpy
+        equations of :mod:`dynamics.rotor.rigid` (the compiled path is :class:`CompiledMode`)."""
         rotor = self.runup.rotor
         y, z, _, _ = journal_motion(rotor, x)
         k = self._stiffness.reshape((-1,) + (1,) * (np.ndim(x) - 1))
@@ -137,34 +212,22 @@ class RotorOnFilms:
             imbalance = imbalance[:, None]
         return acceleration(rotor, x, omega, epsilon, generalized + imbalance)
 
-    def _compiled_acceleration(self, t, x, slipping):
-        """``acceleration`` at one time by the compiled right-hand side; None on a bad state
-        (the numpy path then raises with its message)."""
-        rotor, kinds, p1, rule1, p2, rule2 = self.runup._compiled
-        kinds = self._kinds(kinds, slipping)
-        x = np.asarray(x, dtype=float)
-        states = np.ascontiguousarray(x.reshape(2 * self.n_dof, -1))
-        out = np.empty_like(states)
-        if kernel.rotor_rhs(rotor, kinds, p1, rule1, p2, rule2, *_profiles(self.runup, t),
-                            states, out) != kernel.OK:
-            return None
-        return out[self.n_dof:].reshape((self.n_dof,) + x.shape[1:])
-
-    def _kinds(self, kinds, slipping):
-        """The kernel's support kinds with the stuck supports as NO_DAMPER (kept per set)."""
-        cache = self.__dict__.setdefault("_kinds_of", {})
-        key = tuple(bool(s) for s in slipping)
-        found = cache.get(key)
-        if found is None:
-            found = cache[key] = np.where(slipping, kinds, kernel.NO_DAMPER)
-        return found
+    def mode(self, stuck):
+        """The :class:`Mode` of the stuck set ``stuck``: compiled when the dampers are."""
+        return (CompiledMode if self.runup._compiled is not None else Mode)(self, stuck)
 
     def friction_set(self, i, t, x):
-        """The friction set of support i with its journal at rest at state ``x``, time ``t``."""
+        """The friction set of support i with its journal at rest at state ``x``, time ``t``:
+        one compiled call for every direction when the damper compiles
+        (:meth:`FrictionSet.of_kernel`), else the damper's ``plug_limit_forces``."""
         y, z, _, _ = journal_motion(self.runup.rotor, x)
-        current = float(self.speed(t)[3])
-        return FrictionSet.of_film(self.runup.dampers[i], float(y[i]), float(z[i]), current,
-                                   self.directions)
+        y, z, current = float(y[i]), float(z[i]), float(self.speed(t)[3])
+        compiled = self.runup._compiled
+        if compiled is not None and compiled[1][i] == kernel.MR_DAMPER:
+            found = FrictionSet.of_kernel(compiled[2 + 2 * i], y, z, current, self.directions)
+            if found is not None:
+                return found
+        return FrictionSet.of_film(self.runup.dampers[i], y, z, current, self.directions)
 
     def set_key(self, i, t, x):
         """What the friction set of contact i depends on: its journal position (m) and the
