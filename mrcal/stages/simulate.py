@@ -14,6 +14,7 @@ import dataclasses
 import logging
 import multiprocessing
 import os
+import threading
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -400,11 +401,14 @@ def _integrate_concurrently(study, scenario, currents):
     last about their sum over the cores whatever their lengths (one worker per core would
     leave a core idle while the last case runs). ``{}`` (the caller integrates them in turn)
     with one case or one core, without fork, or in a process that is itself a pool's worker
-    (a study's points already fill the cores)."""
+    (a study's points already fill the cores), or from any thread but the main one."""
     cores = os.cpu_count() or 1
     workers = min(len(currents), 2 * cores)
+    # only from the main thread: a thread of an in-process executor (Dask's LocalCluster) may
+    # run another simulate at the same time, and a fork of a threaded process is unsafe
     if (cores < 2 or workers < 2 or os.name != "posix"
-            or multiprocessing.parent_process() is not None):
+            or multiprocessing.parent_process() is not None
+            or threading.current_thread() is not threading.main_thread()):
         return {}
     _load_kernels(scenario, next(iter(currents.values())))
     _JOBS.clear()
