@@ -119,7 +119,7 @@ class Scenario:
     # ------------------------------------------------------------------ derived facts
 
     @property
-    def law(self):
+    def law(self) -> Any:
         """The induction law B(h, I) of the damper."""
         return self.damper.law
 

@@ -111,3 +111,30 @@ def test_the_readme_python_example_names_only_public_api():
     assert blocks, "the README has no Python example"
     for name in set(re.findall(r"\bmrcal\.([A-Za-z_]+)", "\n".join(blocks))):
         assert hasattr(mrcal, name), name
+
+
+def test_every_public_method_of_the_result_classes_is_typed():
+    """The result classes' methods and properties state what they return (issue 23), and the
+    hints resolve (the names imported for annotations only are given as an editor has them)."""
+    import inspect
+    import typing
+
+    from matplotlib.figure import Figure
+
+    from mrcal.calibration.fit import LawFit
+    from mrcal.config.study import Study
+
+    import mrcal
+
+    names = {"Figure": Figure, "Fit": LawFit, "Study": Study}
+    untyped = []
+    for cls in (mrcal.Calibration, mrcal.Comparison, mrcal.CampbellResult, mrcal.RunUps,
+                mrcal.RunUpCase, mrcal.MeshResult, mrcal.BearingMap, mrcal.StudyResult,
+                mrcal.OptimizationResult, mrcal.Scenario):
+        for name, member in vars(cls).items():
+            function = getattr(member, "fget", member)
+            if (name.startswith("_") and name != "__getitem__") or not inspect.isfunction(function):
+                continue
+            if "return" not in typing.get_type_hints(function, localns=names):
+                untyped.append(f"{cls.__name__}.{name}")
+    assert untyped == []

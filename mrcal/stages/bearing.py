@@ -9,9 +9,14 @@ one support: its cage spring and the film in parallel, the film's coefficients a
 orbit at each speed (the optional ``ross`` extra).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import logging
+import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -25,6 +30,9 @@ from mrcal.io.output import save_figure, write_csv, write_json
 from mrcal.io.provenance import write_run_info
 from mrcal.ross_export import bearing_element
 from mrcal.stages import COMMANDS
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
 
 log = logging.getLogger("mrcal")
 
@@ -72,7 +80,7 @@ class BearingMap:
     spread: np.ndarray
     perturbation: dict
 
-    def columns(self):
+    def columns(self) -> dict[str, np.ndarray]:
         """bearing.csv: one row per (speed, orbit, current), SI units in the names."""
         w, r, i = np.meshgrid(self.speeds, self.orbits, self.currents, indexing="ij")
         clearance = self.scenario.damper.clearance
@@ -81,7 +89,7 @@ class BearingMap:
                 "film_stiffness_N_per_m": self.stiffness.ravel(),
                 "film_damping_N_s_per_m": self.damping.ravel()}
 
-    def perturbation_columns(self):
+    def perturbation_columns(self) -> dict[str, np.ndarray] | None:
         """perturbation.csv: one row per (static eccentricity, current), or None."""
         if "reason" in self.perturbation:
             return None
@@ -96,7 +104,7 @@ class BearingMap:
                     columns[f"{kind}_{row}{col}_{unit}"] = values[..., a, b].ravel()
         return columns
 
-    def summary(self):
+    def summary(self) -> dict:
         """bearing.json: the film, the cage springs, the grid and what the numbers mean."""
         return {"damper_model": self.scenario.damper.model,
                 "cage_stiffness_N_per_m": list(self.scenario.rotor.cage_stiffness),
@@ -108,7 +116,7 @@ class BearingMap:
                    if "reason" in self.perturbation else {}),
                 "meaning": MEANING}
 
-    def figure(self):
+    def figure(self) -> Figure:
         """K_eq and C_eq against speed: a colour per current, a line style per orbit."""
         from mrcal.report.canvas import subplots
 
@@ -132,7 +140,7 @@ class BearingMap:
             ax.grid(alpha=0.3)
         return fig
 
-    def save(self, folder, argv=("bearing",)):
+    def save(self, folder: str | os.PathLike, argv: Sequence[str] = ("bearing",)) -> None:
         """Write bearing.csv, perturbation.csv (if any), bearing.json, bearing.png."""
         outputs = self.study.si("outputs")
         with result_folder(folder) as folder:

@@ -10,10 +10,15 @@ induction_vs_current.png, and calibration.json gains the linear range, the tabul
 initial permeabilities and the Newton iterations (mrcal.calibration.nonlinear).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import logging
-from pathlib import Path
+import os
 import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +39,10 @@ from mrcal.io.folder import record_written, result_folder
 from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
+    from mrcal.calibration.fit import LawFit as Fit
 
 log = logging.getLogger("mrcal")
 
@@ -104,27 +113,27 @@ class Calibration(Displayed):
     concentric: dict = None
 
     @property
-    def is_linear(self):
+    def is_linear(self) -> bool:
         """True for the paper's linear materials (B proportional to I by construction)."""
         return self.tabulated is None
 
     @property
-    def fit(self):
+    def fit(self) -> Fit:
         """The primary fit (nonlinear least squares of B)."""
         return self.fits["nonlinear"]
 
     @property
-    def X1(self):
+    def X1(self) -> float:
         """Fitted X1 of B = I / (X1 + X2 h), A/T."""
         return self.fit.X1
 
     @property
-    def X2(self):
+    def X2(self) -> float:
         """Fitted X2 of B = I / (X1 + X2 h), A/(T m)."""
         return self.fit.X2
 
     @property
-    def law(self):
+    def law(self) -> InductionLaw:
         """The law the run-up uses: the fitted paper form (linear materials) or, with
         saturating ones, the tabulated law of the whole sweep (a dynamics.InductionLaw)."""
         law = InductionLaw(X1=self.X1, X2=self.X2) if self.is_linear else self.tabulated
@@ -132,14 +141,14 @@ class Calibration(Displayed):
         return carrying_coil_flux(law, flux.record(self.section.clearance) if flux else None)
 
     @property
-    def inductance(self):
+    def inductance(self) -> SweepInductance:
         """The coil's flux linkage, apparent and differential inductance at every position and
         current (mrcal.calibration.inductance.SweepInductance; per metre of depth when planar,
         of the whole ring when the sweep is axisymmetric)."""
         return SweepInductance.of(self.positions)
 
     @property
-    def coil_flux(self):
+    def coil_flux(self) -> CoilFlux | None:
         """Psi(I) of the whole coil for the R-L drive (mrcal.calibration.inductance.CoilFlux):
         the axisymmetric concentric sweep's when there is one, else the planar estimate; None
         for a planar drawing (no turn length is known)."""
@@ -152,22 +161,22 @@ class Calibration(Displayed):
         return CoilFlux.planar(self.inductance, turn_length, self.section.clearance, turns)
 
     @property
-    def record(self):
+    def record(self) -> dict:
         """The content of calibration.json (X1 in A/T, X2 in A/(T m))."""
         return calibration_record(self)
 
-    def residuals(self):
+    def residuals(self) -> dict:
         """Per-point residuals of both fits, CSV columns with units."""
         return residual_table(self.table, self.fits)
 
-    def figures(self):
+    def figures(self) -> dict[str, Figure]:
         """``{file name: matplotlib Figure}``: the paper's figures 5-9 (and, with
         fem.formulation = "axisymmetric", the planar and axisymmetric B(h) side by side)."""
         from mrcal.report.axisymmetric_figures import axisymmetric_figures
         from mrcal.report.calibration_figures import calibration_figures
         return {**calibration_figures(self), **axisymmetric_figures(self)}
 
-    def plot(self):
+    def plot(self) -> Figure:
         """The mean film induction against film thickness with the fit (paper fig. 9), a
         matplotlib Figure; with saturating materials both fits and the linear range."""
         from mrcal.report.calibration_figures import figure_fit, figure_fit_both
@@ -191,7 +200,7 @@ class Calibration(Displayed):
                          "T"))
         return rows
 
-    def write_field(self, path, position, current):
+    def write_field(self, path: str | os.PathLike, position: int, current: float) -> None:
         """Write the field of ``position`` (a solved PositionResult) at ``current`` (A) as a
         VTU for ParaView (fem.export.write_field_vtu: A, B nodal and per cell, J, the material
         and nu, the region and material names)."""
@@ -201,7 +210,7 @@ class Calibration(Displayed):
         record_written(path)
         return path
 
-    def write_all_fields(self, folder):
+    def write_all_fields(self, folder: str | os.PathLike) -> None:
         """Every solved position at every current of the table, in ``folder/fields/``, and
         their ParaView collection ``fields/sweep.pvd`` (``outputs.fields = "all"``)."""
         from fem.export import write_pvd
@@ -218,7 +227,7 @@ class Calibration(Displayed):
         record_written(path)
         return path
 
-    def save(self, folder, argv=("calibrate",)):
+    def save(self, folder: str | os.PathLike, argv: Sequence[str] = ("calibrate",)) -> None:
         """Write every file of ``mrcal calibrate`` into ``folder`` (made if missing)."""
         from mrcal.report.calibration_figures import CONCENTRIC_CURRENT, ECCENTRIC_CURRENT
 

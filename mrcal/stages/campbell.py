@@ -5,9 +5,14 @@ springs), ``campbell_locked.csv`` (the same with the dampers locked, on the roll
 ``critical_speeds.json``, ``campbell.png`` and ``fig10_rotor.png`` (the rotor drawn to scale).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import logging
+import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +24,9 @@ from mrcal.io.folder import result_folder
 from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
 
 log = logging.getLogger("mrcal")
 
@@ -48,37 +56,37 @@ class CampbellResult(Displayed):
     locked: object
 
     @property
-    def speeds(self):
+    def speeds(self) -> np.ndarray:
         """Rotor speeds of the diagram, rad/s, shape (n,)."""
         return self.free.speeds
 
     @property
-    def forward(self):
+    def forward(self) -> np.ndarray:
         """Forward whirl frequencies on the cage springs, rad/s, shape (n, branches)."""
         return self.free.forward
 
     @property
-    def backward(self):
+    def backward(self) -> np.ndarray:
         """Backward whirl frequencies on the cage springs, rad/s, shape (n, branches)."""
         return self.free.backward
 
     @property
-    def critical_speeds(self):
+    def critical_speeds(self) -> dict[str, list[float]]:
         """``{"forward_rad_per_s": [...], "backward_rad_per_s": [...], "locked_...": [...]}``."""
         return {"forward_rad_per_s": list(self.free.forward_critical),
                 "backward_rad_per_s": list(self.free.backward_critical),
                 "locked_forward_rad_per_s": list(self.locked.forward_critical),
                 "locked_backward_rad_per_s": list(self.locked.backward_critical)}
 
-    def figure(self):
+    def figure(self) -> Figure:
         """The Campbell diagram (paper fig. 12) as a matplotlib Figure."""
         return inline(_figure(self.free, self.scenario.speed_range))
 
-    def plot(self):
+    def plot(self) -> Figure:
         """The Campbell diagram (paper fig. 12), a matplotlib Figure (same as :meth:`figure`)."""
         return self.figure()
 
-    def rotor_figure(self):
+    def rotor_figure(self) -> Figure:
         """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
         return rotor_figure(self.scenario)
 
@@ -91,7 +99,7 @@ class CampbellResult(Displayed):
         return [(key.replace("_rad_per_s", "").replace("_", " ") + " critical speed", w, "rad/s")
                 for key, values in self.critical_speeds.items() for w in values]
 
-    def save(self, folder, argv=("campbell",)):
+    def save(self, folder: str | os.PathLike, argv: Sequence[str] = ("campbell",)) -> None:
         """Write campbell.csv, campbell_locked.csv, critical_speeds.json, campbell.png."""
         outputs = self.study.si("outputs")
         with result_folder(folder) as folder:

@@ -5,10 +5,15 @@ the same study into OUT/calibrate, so the comparison always matches the configur
 Writes compare.md and compare.json and prints the table.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import json
 import logging
+import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,6 +25,10 @@ from mrcal.io.folder import result_folder
 from mrcal.io.notebook import Displayed, inline
 from mrcal.io.provenance import write_run_info
 from mrcal.stages import COMMANDS
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
+    from mrcal.config.study import Study
 
 log = logging.getLogger("mrcal")
 
@@ -148,22 +157,22 @@ class Comparison(Displayed):
     rows: list
 
     @property
-    def markdown(self):
+    def markdown(self) -> str:
         """The comparison as a Markdown document."""
         return markdown(self.rows, self.record, self.source)
 
     @property
-    def within_target(self):
+    def within_target(self) -> bool:
         """True when every row lies within :data:`TARGET` of the paper."""
         return all(abs(row[-1]) <= TARGET for row in self.rows)
 
-    def summary(self):
+    def summary(self) -> dict:
         """Relative differences of X1, X2 and the verdict, JSON-ready."""
         return {"X1_relative_difference": relative(self.record["X1"], PAPER_X1),
                 "X2_relative_difference": relative(self.record["X2"], PAPER_X2),
                 "within_target": self.within_target}
 
-    def plot(self):
+    def plot(self) -> Figure:
         """The fitted and the paper's law B = I / (X1 + X2 h) at 1 A over the calibrated films,
         a matplotlib Figure."""
         return inline(figure_laws(self.record))
@@ -177,7 +186,8 @@ class Comparison(Displayed):
         return [(f"{q} fitted / paper ({r:+.2%})", f"{v:.4g} / {p:.4g}", u)
                 for q, u, v, p, r in self.rows]
 
-    def save(self, folder, study=None, argv=("compare",)):
+    def save(self, folder: str | os.PathLike, study: Study | None = None,
+                 argv: Sequence[str] = ("compare",)) -> None:
         """Write compare.md and compare.json (and, given ``study``, its provenance)."""
         with result_folder(folder) as folder:
             if study is not None:

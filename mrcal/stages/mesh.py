@@ -5,9 +5,14 @@ tags), mesh.png (tagged cross-section with the mesh), mesh_film_zoom.png (film l
 mesh.json (sizes and the tag table).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import logging
+import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +28,9 @@ from mrcal.config.schema.drawing import check_drawing, drawing_of
 from mrcal.config.schema.magnetics import section_of, spacing_of
 from mrcal.errors import ConfigError
 from mrcal.stages import COMMANDS
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
 
 log = logging.getLogger("mrcal")
 
@@ -134,10 +142,10 @@ class MeshResult(Displayed):
     summary: dict
 
     @property
-    def is_drawing(self):
+    def is_drawing(self) -> bool:
         return isinstance(self.section, Drawing)
 
-    def figures(self):
+    def figures(self) -> dict[str, Figure]:
         """``{file name: Figure}``: the tagged section (paper fig. 4) and a film zoom."""
         if self.is_drawing:
             from mrcal.report.drawing_figures import figure_drawing
@@ -146,7 +154,7 @@ class MeshResult(Displayed):
         return {"mesh.png": figure_mesh(self.mesh, self.section),
                 "mesh_film_zoom.png": figure_mesh(self.mesh, self.section, zoom=True)}
 
-    def plot(self):
+    def plot(self) -> Figure:
         """The tagged cross-section (paper fig. 4), a matplotlib Figure."""
         return inline(figure_mesh(self.mesh, self.section))
 
@@ -162,7 +170,7 @@ class MeshResult(Displayed):
                 ("film layers (top, bottom)",
                  f"{s['film_layers']['top']}, {s['film_layers']['bottom']}", "")]
 
-    def save(self, folder, argv=("mesh",)):
+    def save(self, folder: str | os.PathLike, argv: Sequence[str] = ("mesh",)) -> None:
         """Write mesh.vtu, mesh.msh, mesh.json, the figures and the provenance."""
         outputs = self.study.si("outputs")
         with result_folder(folder) as folder:

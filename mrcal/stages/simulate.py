@@ -10,14 +10,17 @@ stopped one up to its last sample); saving it writes them, and the command exits
 are integrated at the same time in forked processes (:func:`_integrate_concurrently`).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import logging
 import multiprocessing
 import os
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -42,6 +45,9 @@ from mrcal.report import findings
 from mrcal.stages import COMMANDS
 from mrcal.stages.coil_drive import (coil_response, drive_summary, peaks_side_by_side,
                                      switch_delays)
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
 
 log = logging.getLogger("mrcal")
 
@@ -86,11 +92,11 @@ class RunUpCase(Displayed):
     label: str = ""
 
     @property
-    def time(self):
+    def time(self) -> np.ndarray:
         """Sample times, s, shape (samples,)."""
         return self.columns["time_s"]
 
-    def column(self, name):
+    def column(self, name: str) -> np.ndarray:
         """The output column ``name`` (e.g. ``"journal_y_B2_m"``), SI, shape (samples,)."""
         try:
             return self.columns[name]
@@ -98,7 +104,7 @@ class RunUpCase(Displayed):
             raise KeyError(f"{name}: no such column; columns are {', '.join(self.columns)}") \
                 from None
 
-    def plot(self):
+    def plot(self) -> Figure:
         """Orbit radius and transmitted force of this case against speed, a Figure."""
         from mrcal.report.runup_figures import figure_overlay
         return inline(figure_overlay({self.label or self.name: self.columns},
@@ -126,7 +132,7 @@ class RunUps(Displayed, Mapping):
     summary: dict
     coil: dict = dataclasses.field(default_factory=dict)  # case -> coil columns ('rl' only)
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> RunUpCase:
         try:
             return self.cases[name]
         except KeyError:
@@ -140,11 +146,11 @@ class RunUps(Displayed, Mapping):
         return len(self.cases)
 
     @property
-    def columns(self):
+    def columns(self) -> dict[str, dict[str, np.ndarray]]:
         """``{case role: output columns}``."""
         return {name: case.columns for name, case in self.cases.items()}
 
-    def figures(self):
+    def figures(self) -> dict[str, Figure]:
         """``{file name: Figure}``: the paper's figures 10 (the rotor), 11, 13-18 and the
         overlay."""
         from mrcal.report.runup_figures import runup_figures
@@ -152,19 +158,19 @@ class RunUps(Displayed, Mapping):
                                 self.scenario.labels),
                 "fig10_rotor.png": self.rotor_figure()}
 
-    def rotor_figure(self):
+    def rotor_figure(self) -> Figure:
         """The rotor on its supports and dampers, to scale (paper fig. 10), a Figure."""
         from mrcal.stages.campbell import rotor_figure
         return rotor_figure(self.scenario)
 
-    def plot_overlay(self):
+    def plot_overlay(self) -> Figure:
         """Orbit radius and transmitted force of every case against speed, as a Figure."""
         from mrcal.report.runup_figures import figure_overlay
         labels = self.scenario.labels
         return inline(figure_overlay({labels.get(n, n): c for n, c in self.columns.items()},
                                      self.summary["critical_speeds"]))
 
-    def plot(self):
+    def plot(self) -> Figure:
         """Orbit radius and transmitted force of every case against speed, a Figure (same as
         :meth:`plot_overlay`)."""
         return self.plot_overlay()
@@ -177,7 +183,7 @@ class RunUps(Displayed, Mapping):
         return [row for name, case in self.items()
                 for row in _peak_rows(case.label or name, case.summary)]
 
-    def save(self, folder, argv=("simulate",)):
+    def save(self, folder: str | os.PathLike, argv: Sequence[str] = ("simulate",)) -> None:
         """Write every file of ``mrcal simulate`` into ``folder`` (made if missing)."""
         outputs_section = self.study.si("outputs")
         complete = all(case.summary.get("complete") for case in self.values())

@@ -10,16 +10,24 @@ parallel. The objective is an object: any picklable callable with ``names`` and 
 goes through the same path (the tests pass an analytic one).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import logging
 import math
+import os
 import time
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mrcal.errors import ConfigError
 from mrcal.io import interrupts, progress
 from mrcal.io.notebook import Displayed, inline
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
 
 log = logging.getLogger("mrcal")
 
@@ -351,7 +359,7 @@ class OptimizeOptions:
                 not (math.isfinite(self.tol) and self.tol > 0):
             raise ConfigError(f"tol: expected a positive number, got {self.tol!r}")
 
-    def evaluations(self, variables):
+    def evaluations(self, variables: int) -> int:
         """The most run-ups of an optimisation over ``variables`` decision variables: scipy's
         population (popsize x variables) in the first generation and in each of ``maxiter``."""
         return self.popsize * variables * (self.maxiter + 1)
@@ -413,11 +421,11 @@ class OptimizationResult(Displayed):
     converged: bool = True
 
     @property
-    def best(self):
+    def best(self) -> dict[str, float]:
         """``{variable: value}`` of the best candidate."""
         return dict(zip(self.names, map(float, self.x)))
 
-    def plot(self):
+    def plot(self) -> Figure:
         """Every evaluation's objective and the best so far, a matplotlib Figure."""
         from matplotlib.figure import Figure
 

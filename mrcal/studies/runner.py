@@ -7,11 +7,16 @@ interrupted study loses nothing that finished, and ``resume`` skips every point 
 verifies with unchanged inputs.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import hashlib
 import logging
+import os
 import time
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from mrcal.io import progress
 from mrcal.io.notebook import Displayed, inline
@@ -25,6 +30,9 @@ from mrcal.studies.spec import CalibrationFile, ConfiguredLaw
 from mrcal.studies.table import primary_role, write_table
 from mrcal.studies.work import (PointTask, UpstreamTask, finished_point, run_point,
                                 run_upstream, upstream_hash)
+
+if TYPE_CHECKING:  # names of the annotations only (matplotlib loads on first figure)
+    from matplotlib.figure import Figure
 
 log = logging.getLogger("mrcal")
 
@@ -58,11 +66,11 @@ class StudyResult(Displayed):
     page: Path
 
     @property
-    def failed(self):
+    def failed(self) -> list[dict]:
         """The rows of the points that failed."""
         return [r for r in self.rows if r["status"] != "done"]
 
-    def plot(self):
+    def plot(self) -> Figure:
         """Peak orbit against peak transmitted force of the page's case, one dot per finished
         point, the Pareto front marked: a matplotlib Figure."""
         return inline(figure_pareto(self.rows, primary_role(self.rows)))
