@@ -75,3 +75,29 @@ def test_progress_in_a_kernel_is_tqdms_widget_or_nothing(monkeypatch, widgets):
     shell.config = {}                                         # a terminal IPython: no widget
     monkeypatch.setattr(progress, "_enabled", None)
     assert not progress.enabled()
+
+
+def test_a_signal_during_a_write_is_raised_once_the_file_is_whole(tmp_path, monkeypatch):
+    """SIGTERM while a file's temporary exists (a run stopped mid-save) leaves no stray
+    ``.name.XXXX.tmp`` in the result folder: the signal waits for the rename, then stops."""
+    import os
+    import signal
+
+    from mrcal.io import interrupts, output
+
+    rename = os.replace
+
+    def signalled_rename(source, target):
+        os.kill(os.getpid(), signal.SIGTERM)       # arrives while the temporary exists
+        rename(source, target)
+
+    previous = interrupts.install()
+    try:
+        monkeypatch.setattr(output.os, "replace", signalled_rename)
+        with pytest.raises(interrupts.Terminated):
+            output.write_text(tmp_path / "summary.json", "{}")
+    finally:
+        monkeypatch.undo()
+        interrupts.restore(previous)
+    assert (tmp_path / "summary.json").read_text() == "{}"
+    assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]

@@ -284,7 +284,12 @@ def _describe(owner, path):
 def _create(path, text):
     """Create the file ``path`` holding ``text`` whole, only if it does not exist (a hard link
     of a complete temporary file: no reader ever sees a half-written lock). False if it
-    exists."""
+    exists. Held against signals (:func:`mrcal.io.interrupts.whole`): no stray temporary."""
+    with interrupts.whole():
+        return _create_linked(path, text)
+
+
+def _create_linked(path, text):
     tmp = path.with_name(f"{path.name}.{os.getpid()}.{time.monotonic_ns()}.tmp")
     try:
         tmp.write_text(text)  # a full disk raises here: nothing is left behind

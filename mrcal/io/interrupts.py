@@ -142,6 +142,18 @@ def held():
 
 
 @contextlib.contextmanager
+def whole():
+    """The body (a file being written) runs held (:func:`held`); a signal sent meanwhile is
+    raised at its end, once the file is whole or gone. A signal that came before (a stopping
+    command saving what it reached) or an outer held section leaves the raising to them."""
+    before = len(_received)
+    with held():
+        yield
+    if not before and len(_received) > before and not _holding:
+        raise _stop(_received[before])
+
+
+@contextlib.contextmanager
 def deferred():
     """Hold SIGINT and SIGTERM for the body (:func:`held`); one sent meanwhile is raised at its
     end."""

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mrcal.io import interrupts
 from mrcal.io.folder import record_written
 
 
@@ -28,16 +29,19 @@ _FILE_MODE = 0o666 & ~_umask()  # what open() would give; mkstemp alone gives 06
 def _atomic_write(path, data: bytes):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, _FILE_MODE)
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    record_written(path)
+    # held: a signal between the temporary's creation and its rename (or its removal) would
+    # leave a stray .tmp in the result folder; it is raised once the file is whole
+    with interrupts.whole():
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            os.fchmod(fd, _FILE_MODE)
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(data)
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        record_written(path)
     return path
 
 
