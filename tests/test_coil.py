@@ -284,3 +284,21 @@ def test_the_default_rl_coil_is_the_laws_magnetic_circuit_and_its_copper():
     assert coil.resistance == pytest.approx(
         g["turns"] * mean_turn_length(g) / 58e6 / (np.pi * wire ** 2 / 4), rel=1e-12)
     assert build_drive(Study.default(), build_law(study)) is None  # 'ideal'
+
+
+def test_a_law_flat_above_its_table_is_refused_for_the_rl_drive_naming_the_key():
+    """A tabulated law is held constant above its top current; if its top rows saturate, PCHIP's
+    end slope is 0 and B(c, I) is flat up to 1.5 x max_current: Psi(I) would not rise, and the
+    refusal names coil.inductance_model (not the internal flux_table)."""
+    from dynamics.film.law import TabulatedLaw
+    from mrcal import ConfigError, Study
+    from mrcal.config.schema.coil import build_drive
+
+    films = (0.5e-3, 1.0e-3, 1.5e-3)
+    currents = (0.5, 1.0, 2.0)
+    # B saturates between 1 A and 2 A: it rises by 1e-4 T only, and PCHIP's end slope is 0
+    induction = [[0.2, 0.15, 0.12], [0.4, 0.3, 0.25], [0.4001, 0.3001, 0.2501]]
+    law = TabulatedLaw(films, currents, induction, linear_permeance=(0.5, 0.4, 0.33))
+    study = Study.default().with_values({"current.dynamics": "rl"})
+    with pytest.raises(ConfigError, match=r"^coil\.inductance_model: 'law' needs B\(c, I\)"):
+        build_drive(study, law)

@@ -33,6 +33,15 @@ def _law_flux(study, law):
                            LAW_TABLE_ROWS)
     area = 2.0 * math.pi * d["radius"] * d["length"]
     inductions = np.array([float(law.B(d["clearance"], i)) for i in currents])
+    flat = np.flatnonzero(np.diff(inductions) <= 0)
+    if flat.size:   # a tabulated law held constant above its table: Psi(I) would not rise
+        raise ConfigError(
+            f"{study.key('coil', 'inductance_model')}: 'law' needs B(c, I) rising up to "
+            f"{LAW_TABLE_SPAN:g} x {study.key('geometry', 'max_current')} = {currents[-1]:g} A, "
+            f"and the run-up's law stops rising at {currents[flat[0]]:.3g} A (a tabulated law "
+            "is constant above its top current, and its end slope is 0 where the top rows "
+            "saturate): add rows near the top of sweep.currents_A, or take "
+            "coil.inductance_model = 'calibration' or 'given'")
     return TabulatedFluxLinkage(tuple(currents), tuple(area * inductions))
 
 
