@@ -41,9 +41,10 @@ def test_the_realistic_rig_is_the_documented_design():
     assert sweep["film_min"] < clearance < sweep["film_max"]     # inside the calibrated films
     # the calibration at the run-ups' resolution (the file's [sweep]: measured to move B by
     # 1.1e-3 and the margins by 0.007 at most): five positions, the rows up to 0.25 A that the
-    # 3-40 mA law rests on, and 1 A and 2 A for the figures and the saturation argument
+    # 3-40 mA law rests on, 1 A and 2 A for the figures and the saturation argument, and 1.5 A,
+    # on which the law's slope above 2 A rests (the R-L drive's Psi(I) up to 3 A)
     from mrcal.config.schema.magnetics import sweep_of
-    assert sweep_of(study).solved_currents == (0.01, 0.03, 0.1, 0.25, 1.0, 2.0)
+    assert sweep_of(study).solved_currents == (0.01, 0.03, 0.1, 0.25, 1.0, 1.5, 2.0)
     assert sweep["positions"] == 5
     # the paper rig stays the default
     assert mrcal.Study.default().si("damper")["model"] == "bilinear"
