@@ -1364,12 +1364,18 @@ def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, 
     outcome, process = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig,
                                           tmp_path)
     assert outcome.status == (130 if sig == signal.SIGINT else 143), outcome.describe()
+    _assert_the_pool_stopped_whole(outcome, tmp_path)
+
+
+def _assert_the_pool_stopped_whole(outcome, tmp_path):
+    """One clean last line, soon, whole files and no worker left, of a stopped sweep."""
     assert not tracebacks(outcome) and "Exception ignored" not in outcome.err, \
         outcome.describe()
-    assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
-    # the workers are killed, not waited on: a chain of the sweep lasts many seconds; 5 s
-    # leaves room for a loaded machine
-    assert outcome.after_signal_s < 5.0, outcome.describe()
+    if outcome.status:  # logging is on: the progress lines, then the one line of the stop
+        assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
+        # the workers are killed, not waited on: a chain of the sweep lasts many seconds; 5 s
+        # leaves room for a loaded machine
+        assert outcome.after_signal_s < 5.0, outcome.describe()
     assert leftovers(tmp_path) == []
     assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
 
@@ -1380,13 +1386,7 @@ def test_a_signal_while_the_sweep_pool_starts_or_runs_is_not_lost(delay_s, sig, 
 def test_a_signal_at_any_moment_of_the_sweep_pool(delay_s, sig, tmp_path):
     outcome, _ = _signal_after_line(NONLINEAR_CALIBRATE, "] calibrate ...", delay_s, sig, tmp_path)
     assert outcome.status in (0, 130 if sig == signal.SIGINT else 143), outcome.describe()
-    assert not tracebacks(outcome) and "Exception ignored" not in outcome.err, \
-        outcome.describe()
-    if outcome.status:  # logging is on: the progress lines, then the one line of the stop
-        assert outcome.err_lines[-1].startswith("mrcal: interrupted"), outcome.describe()
-        assert outcome.after_signal_s < 5.0, outcome.describe()
-    assert leftovers(tmp_path) == []
-    assert _wait_for(lambda: not processes_in(tmp_path), 5), "pool workers left running"
+    _assert_the_pool_stopped_whole(outcome, tmp_path)
 
 
 @pytest.mark.slow

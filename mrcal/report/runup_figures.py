@@ -33,6 +33,12 @@ ORBIT_SPEED_FRACTIONS = (0.6, 1.0, 1.5)
 ORBIT_COLUMNS = ("journal_y_B2_m", "journal_z_B2_m")  # the journal in the damper at B2
 
 
+def by_label(columns, labels):
+    """``columns`` keyed by the cases' display labels (``{role: label}``; a role without one
+    keeps its name), for legends."""
+    return {(labels or {}).get(name, name): col for name, col in columns.items()}
+
+
 def runup_figures(columns, critical_speeds, labels=None):
     """``{file name: Figure}``: the paper's figures 11, 13-18 for the cases, the overlay, orbits.
 
@@ -46,8 +52,8 @@ def runup_figures(columns, critical_speeds, labels=None):
     labels : dict, optional
         ``{case role: display label}`` (``"1 A"``) for titles and legends; default the roles.
     """
+    shown = by_label(columns, labels)
     labels = {name: (labels or {}).get(name, name) for name in columns}
-    shown = {labels[name]: col for name, col in columns.items()}
     figures = {"speed.png": figure_speed(next(iter(columns.values())))}
     for stem, key, scale, ylabel, title, second in QUANTITIES:
         lines = [(key, scale)] + ([second[:2]] if second else [])

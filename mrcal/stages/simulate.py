@@ -165,9 +165,8 @@ class RunUps(Displayed, Mapping):
 
     def plot_overlay(self) -> Figure:
         """Orbit radius and transmitted force of every case against speed, as a Figure."""
-        from mrcal.report.runup_figures import figure_overlay
-        labels = self.scenario.labels
-        return inline(figure_overlay({labels.get(n, n): c for n, c in self.columns.items()},
+        from mrcal.report.runup_figures import by_label, figure_overlay
+        return inline(figure_overlay(by_label(self.columns, self.scenario.labels),
                                      self.summary["critical_speeds"]))
 
     def plot(self) -> Figure:

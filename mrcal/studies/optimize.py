@@ -191,6 +191,7 @@ def default_space(study, ramp=False, overrides=None):
               "high_A": (top / 2, top), "low_A": (0.0, top / 2)}
     if ramp:
         bounds.update(rise_rad_per_s=(5.0, 100.0), fall_rad_per_s=(5.0, 100.0))
+    limits = _limits(scenario, study)
     for name, (lo, hi) in (overrides or {}).items():
         if name not in bounds:
             raise ConfigError(f"--bound {name}: unknown variable; use one of "
@@ -199,7 +200,7 @@ def default_space(study, ramp=False, overrides=None):
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             raise ConfigError(f"--bound {name}: expected LOW:HIGH with LOW < HIGH, got "
                               f"{lo:g}:{hi:g}")
-        _check_bound(study, name, lo, hi)
+        _check_bound(limits[name], name, lo, hi)
         bounds[name] = (lo, hi)
     return ScheduleSpace(bounds, fixed)
 
@@ -209,8 +210,11 @@ def bound_limits(study):
     the window's speeds within the speed profile's own range, the ramp widths positive and
     within that range's width. ``{variable: (low, high, what)}``."""
     from mrcal.config.schema.dynamics import resolved_scenario
+    return _limits(resolved_scenario(study), study)
 
-    scenario = resolved_scenario(study)
+
+def _limits(scenario, study):
+    """:func:`bound_limits` of the resolved ``scenario`` of ``study`` (``study`` names keys)."""
     top, (slow, fast) = scenario.levels.maximum, scenario.speed_range
     speeds = (slow, fast, f"the speed range of the run-up ({slow:g} to {fast:g} rad/s, [speed])")
     current = (0.0, top, f"0 to {study.key('geometry', 'max_current')} = {top:g} A")
@@ -219,8 +223,8 @@ def bound_limits(study):
             "low_A": current, "rise_rad_per_s": width, "fall_rad_per_s": width}
 
 
-def _check_bound(study, name, lo, hi):
-    low, high, what = bound_limits(study)[name]
+def _check_bound(limit, name, lo, hi):
+    low, high, what = limit
     slack = 1e-9 * max(abs(low), abs(high), 1.0)  # a bound written from a rounded value
     if lo < low - slack or hi > high + slack or (name.startswith(("rise", "fall")) and lo <= 0):
         raise ConfigError(f"--bound {name}={lo:g}:{hi:g}: outside what the configuration "
